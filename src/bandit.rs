@@ -1,0 +1,317 @@
+//! Tabular and contextual bandits with the paper's update rule (Eq. 2) and greedy choice (Eq. 3).
+//!
+//! Pure learning code: no ECS, no allocation on the per-iteration path.
+
+use rand::{Rng, RngExt};
+use serde::{Deserialize, Serialize};
+
+/// The paper's update, Q <- (h-1)/h Q + R; under a constant reward R it converges to h R.
+#[inline]
+pub fn discounted_update(q: f32, reward: f32, h: f32) -> f32 {
+    (h - 1.0) / h * q + reward
+}
+
+/// Index of the largest value, ties broken uniformly at random; `None` for an empty slice.
+///
+/// Draws from `rng` only when there is a tie, so a tie-free choice consumes no randomness.
+pub fn argmax_random_tie<R: Rng + ?Sized>(values: &[f32], rng: &mut R) -> Option<usize> {
+    let (mut best, mut best_value) = (0, *values.first()?);
+    let mut ties = 1u32;
+    for (i, &v) in values.iter().enumerate().skip(1) {
+        if v > best_value {
+            (best, best_value, ties) = (i, v, 1);
+        } else if v == best_value {
+            ties += 1;
+        }
+    }
+    if ties == 1 {
+        return Some(best);
+    }
+    let pick = rng.random_range(0..ties);
+    values
+        .iter()
+        .enumerate()
+        .filter(|&(_, &v)| v == best_value)
+        .nth(pick as usize)
+        .map(|(i, _)| i)
+}
+
+/// Action values: one row per key, one column per arm, row-major with a fixed column capacity
+/// so that adding an arm never moves memory.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct QTable {
+    arms: usize,
+    capacity: usize,
+    values: Vec<f32>,
+}
+
+impl QTable {
+    /// An empty table with `arms` arms and room for `capacity >= arms` arms per row.
+    pub fn new(arms: usize, capacity: usize) -> Self {
+        assert!(arms <= capacity, "a Q-table holds at most its capacity of arms");
+        Self { arms, capacity, values: Vec::new() }
+    }
+
+    /// Number of rows (keys or contexts).
+    pub fn rows(&self) -> usize {
+        self.values.len().checked_div(self.capacity).unwrap_or(0)
+    }
+
+    /// Number of arms in every row.
+    pub fn arms(&self) -> usize {
+        self.arms
+    }
+
+    /// The values of row `row`, one per arm.
+    pub fn row(&self, row: usize) -> &[f32] {
+        let start = row * self.capacity;
+        &self.values[start..start + self.arms]
+    }
+
+    /// Mutable values of row `row`, one per arm.
+    pub fn row_mut(&mut self, row: usize) -> &mut [f32] {
+        let start = row * self.capacity;
+        &mut self.values[start..start + self.arms]
+    }
+
+    /// Appends a row whose values all start at zero; returns its index.
+    pub fn push_row(&mut self) -> usize {
+        self.values.resize(self.values.len() + self.capacity, 0.0);
+        self.rows() - 1
+    }
+
+    /// Adds an arm to every row, starting at `value`; returns its index, or `None` when full.
+    pub fn push_arm(&mut self, value: f32) -> Option<usize> {
+        if self.arms == self.capacity {
+            return None;
+        }
+        for row in self.values.chunks_exact_mut(self.capacity) {
+            row[self.arms] = value;
+        }
+        self.arms += 1;
+        Some(self.arms - 1)
+    }
+
+    /// Applies the paper's update to one entry with reward `reward` and horizon `h`.
+    pub fn update(&mut self, row: usize, arm: usize, reward: f32, h: f32) {
+        let q = &mut self.values[row * self.capacity + arm];
+        *q = discounted_update(*q, reward, h);
+    }
+
+    /// Greedy choice in `row` with random ties; with probability `epsilon` a uniform arm instead.
+    ///
+    /// # Panics
+    /// If the table has no arm.
+    pub fn choose<R: Rng + ?Sized>(&self, row: usize, epsilon: f32, rng: &mut R) -> usize {
+        if epsilon > 0.0 && rng.random::<f32>() < epsilon {
+            return rng.random_range(0..self.arms);
+        }
+        argmax_random_tie(self.row(row), rng).expect("a Q-table row has at least one arm")
+    }
+}
+
+/// A context: the set of perceptual features present, as bits of a word (`width` bits used).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct Context {
+    /// Feature bits; bit i set means feature i is present.
+    pub bits: u64,
+    /// How many bits are meaningful (at most 64).
+    pub width: u8,
+}
+
+impl Context {
+    /// Similarity between two contexts: the number of features on which they agree
+    /// (present in both or absent in both), from 0 to `width`.
+    pub fn similarity(self, other: Context) -> u32 {
+        let mask = if self.width >= 64 { u64::MAX } else { (1u64 << self.width) - 1 };
+        u32::from(self.width) - ((self.bits ^ other.bits) & mask).count_ones()
+    }
+}
+
+/// A Q-row per context; a new context starts as a copy of the most similar known one.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ContextualBandit {
+    contexts: Vec<Context>,
+    table: QTable,
+}
+
+impl ContextualBandit {
+    /// A bandit with no context yet, `arms` arms and room for `capacity` arms.
+    pub fn new(arms: usize, capacity: usize) -> Self {
+        Self { contexts: Vec::new(), table: QTable::new(arms, capacity) }
+    }
+
+    /// The known contexts, in the order they were met.
+    pub fn contexts(&self) -> &[Context] {
+        &self.contexts
+    }
+
+    /// The action values, one row per known context.
+    pub fn table(&self) -> &QTable {
+        &self.table
+    }
+
+    /// The row of `context`, creating it when new: as a copy of the most similar known context
+    /// (ties go to the one met first) or, for the very first context, filled by `first`.
+    pub fn row_for(&mut self, context: Context, first: impl FnOnce(&mut [f32])) -> usize {
+        if let Some(row) = self.contexts.iter().position(|&c| c == context) {
+            return row;
+        }
+        let source = self
+            .contexts
+            .iter()
+            .enumerate()
+            .max_by_key(|&(i, c)| (c.similarity(context), std::cmp::Reverse(i)))
+            .map(|(i, _)| i);
+        let row = self.table.push_row();
+        self.contexts.push(context);
+        match source {
+            Some(source) => {
+                let (arms, capacity) = (self.table.arms, self.table.capacity);
+                self.table.values.copy_within(source * capacity..source * capacity + arms, row * capacity);
+            }
+            None => first(self.table.row_mut(row)),
+        }
+        row
+    }
+
+    /// Adds an arm (a newly acquired word) to every context, starting at `value`.
+    pub fn push_arm(&mut self, value: f32) -> Option<usize> {
+        self.table.push_arm(value)
+    }
+
+    /// Applies the paper's update to (row, arm).
+    pub fn update(&mut self, row: usize, arm: usize, reward: f32, h: f32) {
+        self.table.update(row, arm, reward, h);
+    }
+
+    /// The value of (row, arm).
+    pub fn value(&self, row: usize, arm: usize) -> f32 {
+        self.table.row(row)[arm]
+    }
+
+    /// Sets the value of (row, arm).
+    pub fn set_value(&mut self, row: usize, arm: usize, value: f32) {
+        self.table.row_mut(row)[arm] = value;
+    }
+
+    /// Greedy choice in `row` (see [`QTable::choose`]).
+    pub fn choose<R: Rng + ?Sized>(&self, row: usize, epsilon: f32, rng: &mut R) -> usize {
+        self.table.choose(row, epsilon, rng)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::{stream, Role};
+    use proptest::prelude::*;
+
+    #[test]
+    fn constant_reward_converges_to_h_times_reward() {
+        for h in [2.0f32, 4.0, 10.0] {
+            let mut q = 0.0;
+            for _ in 0..400 {
+                q = discounted_update(q, 1.0, h);
+            }
+            assert!((q - h).abs() < 1e-3, "h = {h}: q = {q}");
+            assert_eq!(discounted_update(h, 1.0, h), h, "h R is the fixed point");
+        }
+    }
+
+    #[test]
+    fn ties_are_broken_uniformly() {
+        let mut rng = stream(1, 0, 0, Role::Robot, 0);
+        let values = [0.5, 1.0, 0.2, 1.0, 1.0];
+        let mut counts = [0u32; 5];
+        for _ in 0..30_000 {
+            counts[argmax_random_tie(&values, &mut rng).unwrap()] += 1;
+        }
+        assert_eq!([counts[0], counts[2]], [0, 0]);
+        for c in [counts[1], counts[3], counts[4]] {
+            assert!((9_000..11_000).contains(&c), "{counts:?}");
+        }
+    }
+
+    #[test]
+    fn a_unique_maximum_is_chosen_without_randomness() {
+        let mut rng = stream(1, 0, 0, Role::Robot, 0);
+        let before = rng.clone();
+        assert_eq!(argmax_random_tie(&[0.1, 0.9, 0.3], &mut rng), Some(1));
+        assert_eq!(rng, before);
+        assert_eq!(argmax_random_tie(&[], &mut rng), None);
+    }
+
+    #[test]
+    fn new_context_copies_the_most_similar() {
+        let mut bandit = ContextualBandit::new(3, 5);
+        let a = Context { bits: 0b1001, width: 4 };
+        let b = Context { bits: 0b1010, width: 4 };
+        let near_a = Context { bits: 0b0001, width: 4 };
+        let row_a = bandit.row_for(a, |row| row.copy_from_slice(&[1.0, 2.0, 3.0]));
+        bandit.update(row_a, 0, 1.0, 4.0);
+        let row_b = bandit.row_for(b, |_| unreachable!("only the first context is filled"));
+        assert_eq!(bandit.table().row(row_b), &[1.75, 2.0, 3.0]);
+        bandit.set_value(row_b, 2, -5.0);
+        let row_c = bandit.row_for(near_a, |_| unreachable!());
+        assert_eq!(bandit.table().row(row_c), &[1.75, 2.0, 3.0], "copied from a, not b");
+        assert_eq!(bandit.row_for(b, |_| unreachable!()), row_b, "known contexts are found");
+        assert_eq!(bandit.contexts().len(), 3);
+    }
+
+    #[test]
+    fn similarity_ties_go_to_the_first_context() {
+        let mut bandit = ContextualBandit::new(1, 1);
+        bandit.row_for(Context { bits: 0b01, width: 2 }, |row| row[0] = 7.0);
+        bandit.row_for(Context { bits: 0b10, width: 2 }, |_| ());
+        bandit.set_value(1, 0, 9.0);
+        let row = bandit.row_for(Context { bits: 0b11, width: 2 }, |_| ());
+        assert_eq!(bandit.value(row, 0), 7.0);
+    }
+
+    #[test]
+    fn pushed_arms_reach_every_row_and_stop_at_capacity() {
+        let mut table = QTable::new(1, 2);
+        table.push_row();
+        table.push_row();
+        assert_eq!(table.push_arm(0.5), Some(1));
+        assert_eq!(table.row(0), &[0.0, 0.5]);
+        assert_eq!(table.row(1), &[0.0, 0.5]);
+        assert_eq!(table.push_arm(0.5), None);
+    }
+
+    #[test]
+    fn epsilon_one_explores_every_arm() {
+        let mut table = QTable::new(4, 4);
+        table.push_row();
+        table.row_mut(0)[2] = 10.0;
+        let mut rng = stream(3, 0, 0, Role::Robot, 0);
+        let mut seen = [false; 4];
+        for _ in 0..200 {
+            seen[table.choose(0, 1.0, &mut rng)] = true;
+        }
+        assert_eq!(seen, [true; 4]);
+        assert_eq!(table.choose(0, 0.0, &mut rng), 2);
+    }
+
+    proptest! {
+        #[test]
+        fn update_stays_within_the_reward_bounds(q0 in -10.0f32..10.0, h in 1.5f32..20.0, n in 1usize..200) {
+            // With rewards in [-1, 1] the value stays within [-h, h] once it starts there.
+            let q0 = q0.clamp(-h, h);
+            let mut q = q0;
+            for i in 0..n {
+                q = discounted_update(q, if i % 3 == 0 { -1.0 } else { 1.0 }, h);
+                prop_assert!(q.abs() <= h + 1e-4);
+            }
+        }
+
+        #[test]
+        fn greedy_choice_is_a_maximum(values in proptest::collection::vec(-3i8..3, 1..20), seed in 0u64..1000) {
+            let values: Vec<f32> = values.into_iter().map(f32::from).collect();
+            let mut rng = stream(seed, 0, 0, Role::Robot, 0);
+            let i = argmax_random_tie(&values, &mut rng).unwrap();
+            prop_assert!(values.iter().all(|&v| v <= values[i]));
+        }
+    }
+}

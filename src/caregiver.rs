@@ -1,0 +1,192 @@
+//! The virtual caregiver's mind: a greedy bandit from what it heard or saw to the object it
+//! hands over, its presence schedule, and its labelling phrases.
+//!
+//! Pure learning code: no ECS.
+
+use crate::bandit::QTable;
+use crate::lexicon::{Gesture, WordId};
+use rand::Rng;
+use serde::{Deserialize, Serialize};
+
+/// What the caregiver perceived of a robot's turn: the key of its bandit.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Stimulus {
+    /// The robot said this word.
+    Heard(WordId),
+    /// The robot made this gesture at the object with this index.
+    Saw(Gesture, u8),
+}
+
+/// A greedy bandit over objects, one row per possible stimulus (every word of the dictionary,
+/// every gesture at every object), all rows present from the start.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CaregiverMind {
+    words: usize,
+    objects: usize,
+    table: QTable,
+}
+
+impl CaregiverMind {
+    /// A caregiver who knows nothing: Q0 = 0 everywhere, except that a gesture at object o
+    /// starts with `gesture_prior` on o (the caregiver follows the gesture's referent).
+    pub fn new(words: usize, objects: usize, gesture_prior: f32) -> Self {
+        let mut table = QTable::new(objects, objects);
+        for _ in 0..words + Gesture::ALL.len() * objects {
+            table.push_row();
+        }
+        let mut mind = Self { words, objects, table };
+        for g in Gesture::ALL {
+            for o in 0..objects {
+                let row = mind.row(Stimulus::Saw(g, o as u8));
+                mind.table.row_mut(row)[o] = gesture_prior;
+            }
+        }
+        mind
+    }
+
+    fn row(&self, stimulus: Stimulus) -> usize {
+        match stimulus {
+            Stimulus::Heard(w) => usize::from(w),
+            Stimulus::Saw(g, o) => self.words + g as usize * self.objects + usize::from(o),
+        }
+    }
+
+    /// The object to hand over for `stimulus`: greedy, random among ties.
+    pub fn choose<R: Rng + ?Sized>(&self, stimulus: Stimulus, rng: &mut R) -> u8 {
+        self.table.choose(self.row(stimulus), 0.0, rng) as u8
+    }
+
+    /// Learns from the robot's feedback on `object` given for `stimulus` (Q <- (h-1)/h Q + R).
+    pub fn learn(&mut self, stimulus: Stimulus, object: u8, reward: f32, h: f32) {
+        self.table.update(self.row(stimulus), usize::from(object), reward, h);
+    }
+
+    /// The caregiver's values for `stimulus`, one per object.
+    pub fn values(&self, stimulus: Stimulus) -> &[f32] {
+        self.table.row(self.row(stimulus))
+    }
+}
+
+/// One change of the caregiver's presence: from iteration `at` (1-based) on, present or not.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct PresenceChange {
+    /// First iteration with the new presence.
+    pub at: u32,
+    /// Whether the caregiver is there from `at` on.
+    pub present: bool,
+}
+
+/// When the caregiver is there: present or not at the start, then changes in iteration order.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct PresenceSchedule {
+    /// Presence at iteration 1, unless a change says otherwise.
+    pub initially_present: bool,
+    /// Changes, strictly increasing in `at`.
+    pub changes: Vec<PresenceChange>,
+}
+
+impl PresenceSchedule {
+    /// A caregiver who never leaves.
+    pub fn always() -> Self {
+        Self { initially_present: true, changes: Vec::new() }
+    }
+
+    /// Whether the caregiver is present at `iteration` (1-based).
+    pub fn present_at(&self, iteration: u32) -> bool {
+        self.changes
+            .iter()
+            .take_while(|c| c.at <= iteration)
+            .last()
+            .map_or(self.initially_present, |c| c.present)
+    }
+
+    /// The phases of a run of `iterations` iterations: inclusive (start, end) ranges split at
+    /// every change.
+    pub fn phases(&self, iterations: u32) -> Vec<(u32, u32)> {
+        let mut starts: Vec<u32> = std::iter::once(1)
+            .chain(self.changes.iter().map(|c| c.at).filter(|&at| at > 1 && at <= iterations))
+            .collect();
+        starts.dedup();
+        starts
+            .iter()
+            .enumerate()
+            .map(|(i, &s)| (s, starts.get(i + 1).map_or(iterations, |next| next - 1)))
+            .collect()
+    }
+}
+
+/// The caregiver's labels for gestures: a token sequence per (gesture, object).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Phrasebook {
+    objects: usize,
+    phrases: Vec<Vec<WordId>>,
+}
+
+impl Phrasebook {
+    /// Builds the phrases from `phrase(gesture, object)`, called for every pair.
+    pub fn new(objects: usize, mut phrase: impl FnMut(Gesture, u8) -> Vec<WordId>) -> Self {
+        let phrases = Gesture::ALL
+            .iter()
+            .flat_map(|&g| (0..objects).map(move |o| (g, o as u8)))
+            .map(|(g, o)| phrase(g, o))
+            .collect();
+        Self { objects, phrases }
+    }
+
+    /// The tokens of the label for `gesture` at object `object`.
+    pub fn label(&self, gesture: Gesture, object: u8) -> &[WordId] {
+        &self.phrases[gesture as usize * self.objects + usize::from(object)]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::{stream, Role};
+
+    #[test]
+    fn gestures_lead_to_their_referent_and_words_start_blank() {
+        let mind = CaregiverMind::new(3, 4, 1.0);
+        let mut rng = stream(1, 0, 0, Role::Caregiver, 0);
+        assert_eq!(mind.choose(Stimulus::Saw(Gesture::Point, 2), &mut rng), 2);
+        assert_eq!(mind.values(Stimulus::Heard(1)), &[0.0; 4]);
+    }
+
+    #[test]
+    fn a_rewarded_object_becomes_the_answer() {
+        let mut mind = CaregiverMind::new(2, 6, 1.0);
+        let mut rng = stream(2, 0, 0, Role::Caregiver, 0);
+        let heard = Stimulus::Heard(0);
+        let first = mind.choose(heard, &mut rng);
+        mind.learn(heard, first, -1.0, 4.0);
+        let second = mind.choose(heard, &mut rng);
+        assert_ne!(first, second, "a punished object loses to the untried ones");
+        mind.learn(heard, second, 1.0, 4.0);
+        for _ in 0..20 {
+            assert_eq!(mind.choose(heard, &mut rng), second);
+        }
+    }
+
+    #[test]
+    fn presence_follows_the_schedule() {
+        let schedule = PresenceSchedule {
+            initially_present: true,
+            changes: vec![
+                PresenceChange { at: 71, present: false },
+                PresenceChange { at: 200, present: true },
+            ],
+        };
+        assert!(schedule.present_at(70));
+        assert!(!schedule.present_at(71) && !schedule.present_at(199));
+        assert!(schedule.present_at(200));
+        assert_eq!(schedule.phases(300), [(1, 70), (71, 199), (200, 300)]);
+        assert_eq!(PresenceSchedule::always().phases(300), [(1, 300)]);
+    }
+
+    #[test]
+    fn phrases_are_indexed_by_gesture_and_object() {
+        let book = Phrasebook::new(2, |g, o| vec![g as u16, u16::from(o)]);
+        assert_eq!(book.label(Gesture::Take, 1), &[3, 1]);
+        assert_eq!(book.label(Gesture::Point, 0), &[0, 0]);
+    }
+}

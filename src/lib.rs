@@ -1,0 +1,42 @@
+//! motorlex: a simulator of embodied language acquisition.
+//!
+//! Robots driven by needs learn object names by babbling to a virtual caregiver, and verbs
+//! when the caregiver labels their gestures; the study reproduced is "The Impact of Motor
+//! Action on Language Acquisition and Action-Verb Learning in a Robot".
+//!
+//! Pure learning rules, knowing nothing of the ECS:
+//! - [`bandit`]: the paper's contextual bandit (Eq. 2, 3) and tabular Q-values.
+//! - [`lms`]: LMS perceptrons (Eq. 1) for affordances and names.
+//! - [`motivation`]: the simplified motivation module.
+//! - [`caregiver`]: the virtual caregiver's bandit, presence and labels.
+//! - [`robot`]: the robot's decision and learning rules.
+//! - [`lexicon`]: words, gestures and grounded vocabularies.
+//! - [`stats`]: moving averages (Eq. 4), convergence, Welch's t-test.
+//!
+//! The simulation:
+//! - [`scenario`]: the RON scenario schema and its validation.
+//! - [`world`]: components, spawning, the staged schedule, world snapshots.
+//! - [`systems`]: the systems of each stage.
+//! - [`experiment`]: repetitions in parallel, deterministic whatever the thread count.
+//! - [`report`]: `summary.json`, `curves.csv`, figures and the human summary.
+//! - [`rng`]: per-agent random streams.
+//! - [`error`]: error types.
+//! - [`cli`]: the command line.
+
+#![warn(missing_docs)]
+
+pub mod bandit;
+pub mod caregiver;
+pub mod cli;
+pub mod error;
+pub mod experiment;
+pub mod lexicon;
+pub mod lms;
+pub mod motivation;
+pub mod report;
+pub mod rng;
+pub mod robot;
+pub mod scenario;
+pub mod stats;
+pub mod systems;
+pub mod world;

@@ -1,0 +1,90 @@
+//! A linear perceptron trained by the least-mean-squares rule (the paper's Eq. 1):
+//! Δw_ij = ε V_i (y_j - ŷ_j), with ŷ_j = Σ_i w_ij V_i.
+
+use serde::{Deserialize, Serialize};
+
+/// A single-layer linear network from `inputs` features to `outputs` scores.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Lms {
+    inputs: usize,
+    outputs: usize,
+    /// Learning rate ε (unitless, > 0).
+    rate: f32,
+    /// Weights, row-major: `weights[j * inputs + i]` links input i to output j.
+    weights: Vec<f32>,
+}
+
+impl Lms {
+    /// A network with all weights zero.
+    pub fn new(inputs: usize, outputs: usize, rate: f32) -> Self {
+        Self { inputs, outputs, rate, weights: vec![0.0; inputs * outputs] }
+    }
+
+    /// Number of outputs.
+    pub fn outputs(&self) -> usize {
+        self.outputs
+    }
+
+    /// The predicted score ŷ_j of output `j` for features `x`.
+    pub fn score(&self, x: &[f32], j: usize) -> f32 {
+        let w = &self.weights[j * self.inputs..(j + 1) * self.inputs];
+        w.iter().zip(x).map(|(w, x)| w * x).sum()
+    }
+
+    /// One LMS step towards a one-hot target: output `hot` should be 1, every other 0.
+    pub fn train_one_hot(&mut self, x: &[f32], hot: usize) {
+        for j in 0..self.outputs {
+            let target = if j == hot { 1.0 } else { 0.0 };
+            let error = target - self.score(x, j);
+            let w = &mut self.weights[j * self.inputs..(j + 1) * self.inputs];
+            for (w, x) in w.iter_mut().zip(x) {
+                *w += self.rate * x * error;
+            }
+        }
+    }
+
+    /// The output with the highest score for `x` (first on ties), `None` without outputs.
+    pub fn best(&self, x: &[f32]) -> Option<usize> {
+        (0..self.outputs).map(|j| (j, self.score(x, j))).fold(None, |best, (j, s)| match best {
+            Some((_, b)) if b >= s => best,
+            _ => Some((j, s)),
+        })
+        .map(|(j, _)| j)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn learns_a_linearly_separable_set() {
+        // Four objects, three classes, features with a constant bias input.
+        let samples = [
+            ([1.0, 0.9, 0.1, 0.0], 0),
+            ([1.0, 0.8, 0.2, 0.1], 0),
+            ([1.0, 0.1, 0.9, 0.0], 1),
+            ([1.0, 0.0, 0.1, 0.9], 2),
+        ];
+        let mut net = Lms::new(4, 3, 0.2);
+        for _ in 0..300 {
+            for (x, y) in &samples {
+                net.train_one_hot(x, *y);
+            }
+        }
+        for (x, y) in &samples {
+            assert_eq!(net.best(x), Some(*y));
+            assert!((net.score(x, *y) - 1.0).abs() < 0.25, "score {}", net.score(x, *y));
+        }
+    }
+
+    #[test]
+    fn one_step_follows_equation_one() {
+        let mut net = Lms::new(2, 2, 0.5);
+        net.train_one_hot(&[1.0, 2.0], 1);
+        // ŷ = 0 before the step, so Δw_1i = 0.5 * V_i * 1 and output 0 is unchanged.
+        assert_eq!(net.score(&[1.0, 0.0], 1), 0.5);
+        assert_eq!(net.score(&[0.0, 1.0], 1), 1.0);
+        assert_eq!(net.score(&[1.0, 1.0], 0), 0.0);
+    }
+}

@@ -1,0 +1,20 @@
+//! The `motorlex` binary: parses the command line and maps errors to exit codes
+//! (0 ok, 2 bad input, 1 internal failure).
+
+use clap::Parser;
+use motorlex::cli::{execute, Cli};
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => e.exit(),
+    };
+    match execute(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("{e}");
+            ExitCode::from(e.exit_code())
+        }
+    }
+}

@@ -1,0 +1,41 @@
+//! Writing a run's files: `curves.csv`, the figure, and `summary.json` last and atomically.
+
+use super::plot::reward_figure;
+use super::summary::{Curves, Summary};
+use crate::error::Error;
+use std::fmt::Write as _;
+use std::fs;
+use std::path::Path;
+
+fn output_error(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
+    move |source| Error::Output { path: path.to_owned(), source }
+}
+
+/// Writes the results under `dir`. A `summary.json` left by an earlier run is removed first,
+/// and the new one is written last (to a temporary name, then renamed), so a folder with a
+/// `summary.json` always holds a complete run.
+pub fn write_outputs(dir: &Path, summary: &Summary, curves: &Curves) -> Result<(), Error> {
+    fs::create_dir_all(dir).map_err(output_error(dir))?;
+    let final_path = dir.join("summary.json");
+    match fs::remove_file(&final_path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(output_error(&final_path)(e)),
+        _ => {}
+    }
+
+    let mut csv = String::from("condition,iteration,reward_ma_mean,reward_ma_sd\n");
+    for (name, curve) in curves.names.iter().zip(&curves.curves) {
+        for (i, (mean, sd)) in curve.iter().enumerate() {
+            let _ = writeln!(csv, "{name},{},{mean},{sd}", i + 1);
+        }
+    }
+    let csv_path = dir.join("curves.csv");
+    fs::write(&csv_path, csv).map_err(output_error(&csv_path))?;
+
+    let svg_path = dir.join("reward.svg");
+    fs::write(&svg_path, reward_figure(summary, curves)).map_err(output_error(&svg_path))?;
+
+    let json = serde_json::to_string_pretty(summary).expect("a summary always serializes") + "\n";
+    let tmp = dir.join(".summary.json.tmp");
+    fs::write(&tmp, json).map_err(output_error(&tmp))?;
+    fs::rename(&tmp, &final_path).map_err(output_error(&final_path))
+}

@@ -1,0 +1,10 @@
+//! Results: the summary of every condition, and the files and text that show it.
+
+mod files;
+mod plot;
+mod summary;
+mod text;
+
+pub use files::write_outputs;
+pub use summary::{summarize, ConditionSummary, Curves, Dist, PhaseSummary, Summary, TestSummary};
+pub use text::human_summary;

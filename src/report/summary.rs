@@ -1,0 +1,308 @@
+//! The contents of `summary.json` (schema 1), computed from the robots' results.
+
+use crate::experiment::RobotResult;
+use crate::lexicon::Gesture;
+use crate::robot::Arm;
+use crate::scenario::Setup;
+use crate::stats::{convergence, mean_sd, moving_average, welch};
+use serde::ser::{Serialize, Serializer};
+use serde::Serialize as DeriveSerialize;
+
+/// Keys and values serialized as a JSON object in this order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OrderedMap(pub Vec<(String, f64)>);
+
+impl Serialize for OrderedMap {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_map(self.0.iter().map(|(k, v)| (k, v)))
+    }
+}
+
+fn round(x: f64, decimals: i32) -> f64 {
+    let scale = 10f64.powi(decimals);
+    (x * scale).round() / scale
+}
+
+/// A distribution over robots: mean, sample sd, and each robot's value (rep-major).
+#[derive(Clone, Debug, PartialEq, DeriveSerialize)]
+pub struct Dist {
+    /// Mean.
+    pub mean: f64,
+    /// Sample standard deviation.
+    pub sd: f64,
+    /// One value per robot of every rep, in (rep, robot) order.
+    pub per_rep: Vec<u32>,
+}
+
+impl Dist {
+    fn of(values: Vec<u32>) -> Self {
+        let (mean, sd) = mean_sd(&values.iter().map(|&v| f64::from(v)).collect::<Vec<_>>());
+        Self { mean: round(mean, 6), sd: round(sd, 6), per_rep: values }
+    }
+}
+
+/// Vocabulary sizes: grounded nouns, verbs, and both.
+#[derive(Clone, Debug, PartialEq, DeriveSerialize)]
+pub struct Vocabulary {
+    /// Nouns plus verbs.
+    pub total: Dist,
+    /// Object names.
+    pub nouns: Dist,
+    /// Action names.
+    pub verbs: Dist,
+}
+
+/// One phase of a condition and its convergence.
+#[derive(Clone, Debug, PartialEq, DeriveSerialize)]
+pub struct PhaseSummary {
+    /// First iteration of the phase (1-based).
+    pub phase_start: u32,
+    /// Last iteration of the phase.
+    pub phase_end: u32,
+    /// Convergence time of the mean curve in this phase, or null.
+    pub iteration: Option<f64>,
+    /// Per need, the mean number of failed iterations before its first success in the phase
+    /// (a robot without success counts all its failures for that need).
+    pub failures_before_first_success: OrderedMap,
+}
+
+/// One context row of the rep-0 Q-table.
+#[derive(Clone, Debug, PartialEq, DeriveSerialize)]
+pub struct ContextRow {
+    /// The need, the caregiver's presence, and objects out of reach if any.
+    pub label: String,
+    /// Q-value per arm, in column order.
+    pub values: OrderedMap,
+}
+
+/// The Q-table of one robot, as in the paper's Tables I and II.
+#[derive(Clone, Debug, PartialEq, DeriveSerialize)]
+pub struct QTableSummary {
+    /// Repetition.
+    pub rep: u32,
+    /// Robot within the repetition.
+    pub robot: u32,
+    /// Rows in the order the contexts were met.
+    pub contexts: Vec<ContextRow>,
+}
+
+/// Everything measured for one condition.
+#[derive(Clone, Debug, PartialEq, DeriveSerialize)]
+pub struct ConditionSummary {
+    /// Condition name.
+    pub name: String,
+    /// Iterations per robot.
+    pub iterations: u32,
+    /// Moving-average window.
+    pub window: u32,
+    /// Moving-average reward per iteration, averaged over every robot of every rep.
+    pub reward_curve: Vec<f64>,
+    /// Convergence per phase.
+    pub convergence: Vec<PhaseSummary>,
+    /// Vocabulary sizes.
+    pub vocabulary: Vocabulary,
+    /// The Q-table of robot 0 of rep 0.
+    pub qtable: QTableSummary,
+}
+
+/// A comparison between two conditions.
+#[derive(Clone, Debug, PartialEq, DeriveSerialize)]
+pub struct TestSummary {
+    /// What is compared, e.g. `vocabulary.total`.
+    pub metric: String,
+    /// First condition.
+    pub a: String,
+    /// Second condition.
+    pub b: String,
+    /// Which test: `welch_t`.
+    pub test: &'static str,
+    /// t statistic (null when both samples are constant).
+    pub t: Option<f64>,
+    /// Degrees of freedom (null when both samples are constant).
+    pub df: Option<f64>,
+    /// Two-sided p-value.
+    pub p: f64,
+}
+
+/// `summary.json`, schema 1.
+#[derive(Clone, Debug, PartialEq, DeriveSerialize)]
+pub struct Summary {
+    /// Schema version.
+    pub schema: u32,
+    /// Scenario name.
+    pub scenario: String,
+    /// Master seed.
+    pub seed: u64,
+    /// Repetitions per condition.
+    pub reps: u32,
+    /// One entry per condition, in file order.
+    pub conditions: Vec<ConditionSummary>,
+    /// Welch tests between every pair of conditions.
+    pub tests: Vec<TestSummary>,
+}
+
+/// Mean and sd of the moving-average curve, per condition, for `curves.csv`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Curves {
+    /// Condition names.
+    pub names: Vec<String>,
+    /// Per condition, (mean, sd) per iteration.
+    pub curves: Vec<Vec<(f64, f64)>>,
+}
+
+fn curve(results: &[RobotResult], iterations: usize, window: usize) -> Vec<(f64, f64)> {
+    let (mut sum, mut sum2) = (vec![0.0f64; iterations], vec![0.0f64; iterations]);
+    let (mut rewards, mut ma) = (Vec::with_capacity(iterations), Vec::with_capacity(iterations));
+    for r in results {
+        rewards.clear();
+        rewards.extend(r.steps.iter().map(|s| s.reward));
+        moving_average(&rewards, window, &mut ma);
+        for (i, &v) in ma.iter().enumerate().take(iterations) {
+            sum[i] += v;
+            sum2[i] += v * v;
+        }
+    }
+    let n = results.len().max(1) as f64;
+    sum.iter()
+        .zip(&sum2)
+        .map(|(&s, &s2)| {
+            let mean = s / n;
+            let var = if n > 1.0 { ((s2 - n * mean * mean) / (n - 1.0)).max(0.0) } else { 0.0 };
+            (round(mean, 6), round(var.sqrt(), 6))
+        })
+        .collect()
+}
+
+fn failures_before_first_success(setup: &Setup, results: &[RobotResult], start: u32, end: u32) -> OrderedMap {
+    let needs = setup.needs.len();
+    let mut totals = vec![0u64; needs];
+    for r in results {
+        let mut done = vec![false; needs];
+        let phase = r.steps.iter().skip(start as usize - 1).take((end - start + 1) as usize);
+        for s in phase {
+            let n = usize::from(s.need);
+            if s.satisfied {
+                done[n] = true;
+            } else if !done[n] {
+                totals[n] += 1;
+            }
+        }
+    }
+    let n = results.len().max(1) as f64;
+    OrderedMap(setup.needs.iter().zip(totals).map(|(name, t)| (name.clone(), round(t as f64 / n, 6))).collect())
+}
+
+/// The label of a context: need, caregiver presence, and objects out of reach.
+pub fn context_label(setup: &Setup, bits: u64) -> String {
+    let needs = setup.needs.len();
+    let need = (0..needs).find(|&i| bits & (1 << i) != 0).map_or("none", |i| setup.needs[i].as_str());
+    let present = bits & (1 << needs) != 0;
+    let mut label = format!("{need}, caregiver {}", if present { "present" } else { "absent" });
+    let out: Vec<&str> = setup
+        .objects
+        .iter()
+        .enumerate()
+        .filter(|&(i, _)| bits & (1 << (needs + 1 + i)) == 0)
+        .map(|(_, o)| setup.dictionary.text(o.name))
+        .collect();
+    if !out.is_empty() {
+        label.push_str(&format!(", out of reach: {}", out.join(" ")));
+    }
+    label
+}
+
+/// The name of an arm as a column header.
+pub fn arm_label(setup: &Setup, arm: Arm) -> String {
+    match arm {
+        Arm::Word(w) => setup.dictionary.text(w).to_owned(),
+        Arm::Gesture(g) => Gesture::verb(g).to_owned(),
+    }
+}
+
+/// Summarizes the results of every condition (`results[c]` in (rep, robot) order).
+pub fn summarize(setup: &Setup, reps: u32, results: &[Vec<RobotResult>]) -> (Summary, Curves) {
+    let iterations = setup.iterations as usize;
+    let mut conditions = Vec::new();
+    let mut curves = Curves { names: Vec::new(), curves: Vec::new() };
+    for (cond, robots) in setup.conditions.iter().zip(results) {
+        let c = curve(robots, iterations, setup.window as usize);
+        let mean: Vec<f64> = c.iter().map(|&(m, _)| m).collect();
+        let convergence = cond
+            .presence
+            .phases(setup.iterations)
+            .into_iter()
+            .map(|(start, end)| PhaseSummary {
+                phase_start: start,
+                phase_end: end,
+                iteration: convergence(&mean, start as usize, end as usize).map(|i| i as f64),
+                failures_before_first_success: failures_before_first_success(setup, robots, start, end),
+            })
+            .collect();
+        let first = robots.first();
+        let qtable = QTableSummary {
+            rep: first.map_or(0, |r| r.id.rep),
+            robot: first.map_or(0, |r| r.id.index),
+            contexts: first
+                .map(|r| {
+                    r.table
+                        .rows
+                        .iter()
+                        .map(|(context, values)| ContextRow {
+                            label: context_label(setup, context.bits),
+                            values: OrderedMap(
+                                r.table.arms.iter().zip(values).map(|(&a, &v)| (arm_label(setup, a), round(f64::from(v), 4))).collect(),
+                            ),
+                        })
+                        .collect()
+                })
+                .unwrap_or_default(),
+        };
+        conditions.push(ConditionSummary {
+            name: cond.name.clone(),
+            iterations: setup.iterations,
+            window: setup.window,
+            reward_curve: mean,
+            convergence,
+            vocabulary: Vocabulary {
+                total: Dist::of(robots.iter().map(|r| r.nouns + r.verbs).collect()),
+                nouns: Dist::of(robots.iter().map(|r| r.nouns).collect()),
+                verbs: Dist::of(robots.iter().map(|r| r.verbs).collect()),
+            },
+            qtable,
+        });
+        curves.names.push(cond.name.clone());
+        curves.curves.push(c);
+    }
+    let mut tests = Vec::new();
+    for i in 0..conditions.len() {
+        for j in i + 1..conditions.len() {
+            for (metric, pick) in [
+                ("vocabulary.total", (|v: &Vocabulary| &v.total) as fn(&Vocabulary) -> &Dist),
+                ("vocabulary.nouns", |v: &Vocabulary| &v.nouns),
+                ("vocabulary.verbs", |v: &Vocabulary| &v.verbs),
+            ] {
+                let sample = |c: &ConditionSummary| pick(&c.vocabulary).per_rep.iter().map(|&v| f64::from(v)).collect::<Vec<_>>();
+                if let Some(w) = welch(&sample(&conditions[i]), &sample(&conditions[j])) {
+                    tests.push(TestSummary {
+                        metric: metric.to_owned(),
+                        a: conditions[i].name.clone(),
+                        b: conditions[j].name.clone(),
+                        test: "welch_t",
+                        t: w.t.map(|t| round(t, 6)),
+                        df: w.df.map(|d| round(d, 6)),
+                        p: w.p,
+                    });
+                }
+            }
+        }
+    }
+    let summary = Summary {
+        schema: 1,
+        scenario: setup.name.clone(),
+        seed: setup.seed,
+        reps,
+        conditions,
+        tests,
+    };
+    (summary, curves)
+}

@@ -1,0 +1,337 @@
+//! Validation of a parsed [`Scenario`] into the [`Setup`] that worlds are built from.
+
+use super::locate::Step::{self, Field, Index};
+use super::{Presence, Scenario};
+use crate::caregiver::{Phrasebook, PresenceChange, PresenceSchedule};
+use crate::lexicon::{Dictionary, Gesture, WordId, WordKind};
+use crate::rng::name_key;
+use glam::Vec3;
+use serde::Serialize;
+
+/// A validated scenario, shared read-only by every world of a run.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Setup {
+    /// Experiment name.
+    pub name: String,
+    /// Free text.
+    pub description: String,
+    /// Master seed.
+    pub seed: u64,
+    /// Repetitions per condition (>= 1).
+    pub reps: u32,
+    /// Iterations per robot (>= 1).
+    pub iterations: u32,
+    /// Moving-average window (1..=iterations).
+    pub window: u32,
+    /// Need names, by index.
+    pub needs: Vec<String>,
+    /// Every word of the scenario.
+    pub dictionary: Dictionary,
+    /// The proto-words' ids, in file order.
+    pub proto_words: Vec<WordId>,
+    /// The verb of each gesture, indexed by `Gesture as usize`.
+    pub verbs: [WordId; 4],
+    /// The objects, by index.
+    pub objects: Vec<ObjectSetup>,
+    /// Robots per repetition.
+    pub robots: u32,
+    /// Caregivers per repetition.
+    pub caregivers: u32,
+    /// Robot parameters.
+    pub robot: RobotParams,
+    /// Caregiver parameters.
+    pub caregiver: CaregiverParams,
+    /// The conditions, in file order.
+    pub conditions: Vec<ConditionSetup>,
+}
+
+/// An object's fixed description.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ObjectSetup {
+    /// Its name as a word.
+    pub name: WordId,
+    /// Index of the need it satisfies.
+    pub affords: u8,
+    /// Visual features.
+    pub features: Vec<f32>,
+    /// Position in the robot's frame, metres.
+    pub position: Vec3,
+}
+
+/// Robot parameters (see [`super::Robot`] for meanings and units).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RobotParams {
+    /// Shoulder position, metres.
+    pub position: Vec3,
+    /// Reach radius, metres.
+    pub reach_radius: f32,
+    /// Bandit h (>= 1).
+    pub h: f32,
+    /// Exploration probability.
+    pub epsilon: f32,
+    /// Initial Q range [min, max).
+    pub initial_q: (f32, f32),
+    /// Q of a new word.
+    pub new_word_q: f32,
+    /// Reward on success.
+    pub reward_success: f32,
+    /// Reward on failure.
+    pub reward_failure: f32,
+    /// Whether heard names inherit the credit of what obtained the object.
+    pub name_credit: bool,
+    /// Affordance perceptron rate.
+    pub affordance_rate: f32,
+    /// Naming perceptron rate.
+    pub naming_rate: f32,
+}
+
+/// Caregiver parameters.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CaregiverParams {
+    /// Bandit h (>= 1).
+    pub h: f32,
+    /// Prior for a gesture's referent.
+    pub gesture_prior: f32,
+    /// Whether real names are understood.
+    pub understands_names: bool,
+    /// Labels of every (gesture, object).
+    pub phrases: Phrasebook,
+}
+
+/// One condition, validated.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ConditionSetup {
+    /// Name in the outputs.
+    pub name: String,
+    /// Stream key derived from the name: a condition keeps its random streams across files.
+    pub key: u64,
+    /// Gestures available besides speech.
+    pub gestures: Vec<Gesture>,
+    /// The caregiver's presence over the run.
+    pub presence: PresenceSchedule,
+}
+
+type Problems = Vec<(Vec<Step<'static>>, String)>;
+
+fn check(problems: &mut Problems, ok: bool, at: Vec<Step<'static>>, message: impl FnOnce() -> String) {
+    if !ok {
+        problems.push((at, message()));
+    }
+}
+
+fn duplicates<'a>(names: impl Iterator<Item = &'a str>) -> Vec<(usize, &'a str)> {
+    let names: Vec<&str> = names.collect();
+    (0..names.len()).filter(|&i| names[..i].contains(&names[i])).map(|i| (i, names[i])).collect()
+}
+
+/// Validates `s`, returning every problem with the path of the offending value.
+pub(super) fn compile(s: &Scenario) -> Result<Setup, Problems> {
+    let mut p = Problems::new();
+    check(&mut p, !s.name.trim().is_empty(), vec![Field("name")], || "the scenario needs a name".into());
+    check(&mut p, (1..=1_000_000).contains(&s.reps), vec![Field("reps")], || {
+        format!("reps must be between 1 and 1000000, not {}", s.reps)
+    });
+    check(&mut p, s.iterations >= 1, vec![Field("iterations")], || {
+        format!("iterations must be at least 1, not {}", s.iterations)
+    });
+    check(&mut p, s.iterations <= 10_000_000, vec![Field("iterations")], || {
+        "iterations must be at most 10000000".into()
+    });
+    check(&mut p, s.window >= 1 && s.window <= s.iterations.max(1), vec![Field("window")], || {
+        format!("window must be between 1 and iterations ({}), not {}", s.iterations, s.window)
+    });
+
+    check(&mut p, !s.needs.is_empty(), vec![Field("needs")], || "at least one need is required".into());
+    for (i, name) in duplicates(s.needs.iter().map(String::as_str)) {
+        p.push((vec![Field("needs"), Index(i)], format!("need \"{name}\" is listed twice")));
+    }
+    check(&mut p, !s.proto_words.is_empty(), vec![Field("proto_words")], || {
+        "the vocabulary is empty: give at least one proto-word".into()
+    });
+    for (i, word) in duplicates(s.proto_words.iter().map(String::as_str)) {
+        p.push((vec![Field("proto_words"), Index(i)], format!("proto-word \"{word}\" is listed twice")));
+    }
+    for (i, word) in s.proto_words.iter().enumerate() {
+        check(&mut p, !word.is_empty() && !word.contains(char::is_whitespace), vec![Field("proto_words"), Index(i)], || {
+            format!("proto-word \"{word}\" must be one word without spaces")
+        });
+    }
+
+    check(&mut p, !s.objects.is_empty(), vec![Field("objects")], || "at least one object is required".into());
+    check(&mut p, s.objects.len() <= 255, vec![Field("objects")], || "at most 255 objects".into());
+    check(&mut p, s.needs.len() + s.objects.len() < 64, vec![Field("objects")], || {
+        "needs and objects together must be fewer than 64 (a context is a 64-bit set)".into()
+    });
+    for (i, name) in duplicates(s.objects.iter().map(|o| o.name.as_str())) {
+        p.push((vec![Field("objects"), Index(i), Field("name")], format!("object \"{name}\" is listed twice")));
+    }
+    let features = s.objects.first().map_or(0, |o| o.features.len());
+    for (i, o) in s.objects.iter().enumerate() {
+        let at = |f| vec![Field("objects"), Index(i), Field(f)];
+        check(&mut p, s.needs.contains(&o.affords), at("affords"), || {
+            format!("object \"{}\" affords \"{}\", which is not a need (needs: {})", o.name, o.affords, s.needs.join(", "))
+        });
+        check(&mut p, !o.name.is_empty() && !o.name.contains(char::is_whitespace), at("name"), || {
+            format!("object name \"{}\" must be one word without spaces", o.name)
+        });
+        check(&mut p, !s.proto_words.contains(&o.name), at("name"), || {
+            format!("object name \"{}\" is also a proto-word", o.name)
+        });
+        check(&mut p, Gesture::ALL.iter().all(|g| g.verb() != o.name), at("name"), || {
+            format!("object name \"{}\" is also a verb", o.name)
+        });
+        check(&mut p, !o.features.is_empty() && o.features.len() == features, at("features"), || {
+            format!("object \"{}\" has {} features; every object needs the same number (at least 1)", o.name, o.features.len())
+        });
+        check(&mut p, o.features.iter().all(|f| f.is_finite()), at("features"), || "features must be finite".into());
+        let (x, y, z) = o.position;
+        check(&mut p, [x, y, z].iter().all(|v| v.is_finite()), at("position"), || "position must be finite".into());
+    }
+    for (i, need) in s.needs.iter().enumerate() {
+        check(&mut p, s.objects.iter().any(|o| &o.affords == need), vec![Field("needs"), Index(i)], || {
+            format!("no object affords need \"{need}\": it could never be satisfied")
+        });
+    }
+    for (i, word) in s.proto_words.iter().enumerate() {
+        check(&mut p, Gesture::ALL.iter().all(|g| g.verb() != word), vec![Field("proto_words"), Index(i)], || {
+            format!("proto-word \"{word}\" is also a verb")
+        });
+    }
+
+    let pop = &s.population;
+    check(&mut p, pop.robots >= 1, vec![Field("population"), Field("robots")], || "at least one robot".into());
+    check(&mut p, pop.caregivers >= 1 && pop.caregivers <= pop.robots.max(1), vec![Field("population"), Field("caregivers")], || {
+        format!("caregivers must be between 1 and robots ({})", pop.robots)
+    });
+
+    let r = &s.robot;
+    let at = |f| vec![Field("robot"), Field(f)];
+    check(&mut p, r.reach_radius >= 0.0 && r.reach_radius.is_finite(), at("reach_radius"), || "reach_radius must be a distance >= 0".into());
+    check(&mut p, r.h >= 1.0 && r.h.is_finite(), at("h"), || format!("h must be at least 1, not {}", r.h));
+    check(&mut p, (0.0..=1.0).contains(&r.epsilon), at("epsilon"), || format!("epsilon is a probability, not {}", r.epsilon));
+    check(&mut p, r.initial_q.0 <= r.initial_q.1 && r.initial_q.0.is_finite() && r.initial_q.1.is_finite(), at("initial_q"), || {
+        "initial_q is (min, max) with min <= max".into()
+    });
+    for (f, v) in [("affordance_rate", r.affordance_rate), ("naming_rate", r.naming_rate)] {
+        check(&mut p, v > 0.0 && v.is_finite(), at(f), || format!("{f} must be positive, not {v}"));
+    }
+    for (f, v) in [("new_word_q", r.new_word_q), ("reward_success", r.reward_success), ("reward_failure", r.reward_failure)] {
+        check(&mut p, v.is_finite(), at(f), || format!("{f} must be finite"));
+    }
+    let c = &s.caregiver;
+    let at = |f| vec![Field("caregiver"), Field(f)];
+    check(&mut p, c.h >= 1.0 && c.h.is_finite(), at("h"), || format!("h must be at least 1, not {}", c.h));
+    check(&mut p, c.gesture_prior.is_finite(), at("gesture_prior"), || "gesture_prior must be finite".into());
+    check(&mut p, c.label.contains("{verb}") && c.label.contains("{object}"), at("label"), || {
+        format!("label \"{}\" must contain {{verb}} and {{object}}", c.label)
+    });
+
+    check(&mut p, !s.conditions.is_empty(), vec![Field("conditions")], || "at least one condition is required".into());
+    for (i, name) in duplicates(s.conditions.iter().map(|c| c.name.as_str())) {
+        p.push((vec![Field("conditions"), Index(i), Field("name")], format!("condition \"{name}\" is listed twice")));
+    }
+    let mut conditions = Vec::new();
+    for (i, cond) in s.conditions.iter().enumerate() {
+        let at = |f| vec![Field("conditions"), Index(i), Field(f)];
+        check(&mut p, !cond.name.is_empty(), at("name"), || "a condition needs a name".into());
+        let mut gestures = cond.gestures.clone();
+        gestures.sort();
+        gestures.dedup();
+        check(&mut p, gestures.len() == cond.gestures.len(), at("gestures"), || "a gesture is listed twice".into());
+        let mut present = cond.initially_present;
+        let mut last = 0;
+        let mut changes = Vec::new();
+        for (k, change) in cond.presence.iter().enumerate() {
+            let (at_iter, now) = match *change {
+                Presence::Leave { at } => (at, false),
+                Presence::Return { at } => (at, true),
+            };
+            let here = vec![Field("conditions"), Index(i), Field("presence"), Index(k)];
+            if now == present {
+                p.push((here, format!("the caregiver is already {} before iteration {at_iter}", if now { "present" } else { "absent" })));
+            } else if at_iter <= last || i64::from(at_iter) > s.iterations || at_iter < 1 {
+                p.push((here, format!("iteration {at_iter} must be after {last} and within 1..={}", s.iterations)));
+            }
+            present = now;
+            last = at_iter;
+            changes.push(PresenceChange { at: at_iter, present: now });
+        }
+        conditions.push(ConditionSetup {
+            name: cond.name.clone(),
+            key: name_key(&cond.name),
+            gestures: cond.gestures.clone(),
+            presence: PresenceSchedule { initially_present: cond.initially_present, changes },
+        });
+    }
+    if !p.is_empty() {
+        return Err(p);
+    }
+
+    let mut dictionary = Dictionary::new();
+    let proto_words = s.proto_words.iter().map(|w| dictionary.intern(w, WordKind::Proto)).collect();
+    let objects = s
+        .objects
+        .iter()
+        .enumerate()
+        .map(|(i, o)| ObjectSetup {
+            name: dictionary.intern(&o.name, WordKind::Noun(i as u8)),
+            affords: s.needs.iter().position(|n| n == &o.affords).unwrap_or_default() as u8,
+            features: o.features.clone(),
+            position: Vec3::from(o.position),
+        })
+        .collect::<Vec<_>>();
+    let verbs = Gesture::ALL.map(|g| dictionary.intern(g.verb(), WordKind::Verb(g)));
+    let template: Vec<&str> = c.label.split_whitespace().collect();
+    for token in &template {
+        if !matches!(*token, "{verb}" | "{object}") {
+            dictionary.intern(token, WordKind::Function);
+        }
+    }
+    let phrases = Phrasebook::new(objects.len(), |g, o| {
+        template
+            .iter()
+            .map(|&t| match t {
+                "{verb}" => dictionary.id(g.verb()),
+                "{object}" => Some(objects[usize::from(o)].name),
+                word => dictionary.id(word),
+            })
+            .map(|id| id.unwrap_or_default())
+            .collect()
+    });
+
+    Ok(Setup {
+        name: s.name.clone(),
+        description: s.description.clone(),
+        seed: s.seed,
+        reps: s.reps as u32,
+        iterations: s.iterations as u32,
+        window: s.window as u32,
+        needs: s.needs.clone(),
+        dictionary,
+        proto_words,
+        verbs,
+        objects,
+        robots: pop.robots,
+        caregivers: pop.caregivers,
+        robot: RobotParams {
+            position: Vec3::from(r.position),
+            reach_radius: r.reach_radius,
+            h: r.h,
+            epsilon: r.epsilon,
+            initial_q: r.initial_q,
+            new_word_q: r.new_word_q,
+            reward_success: r.reward_success,
+            reward_failure: r.reward_failure,
+            name_credit: r.name_credit,
+            affordance_rate: r.affordance_rate,
+            naming_rate: r.naming_rate,
+        },
+        caregiver: CaregiverParams {
+            h: c.h,
+            gesture_prior: c.gesture_prior,
+            understands_names: c.understands_names,
+            phrases,
+        },
+        conditions,
+    })
+}

@@ -1,0 +1,241 @@
+//! Scenario files: the RON schema users write, and its compilation into a validated [`Setup`].
+//!
+//! Every parameter the paper leaves open is a field here with its default; `scenarios/README.md`
+//! documents each one with its unit.
+
+mod compile;
+pub mod locate;
+
+pub use compile::{CaregiverParams, ConditionSetup, ObjectSetup, RobotParams, Setup};
+
+use crate::error::{Diagnostics, Located};
+use crate::lexicon::Gesture;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// One experiment: a world (needs, words, objects, agents) and the conditions to compare.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Name of the experiment; the default output folder is `runs/<name>`.
+    pub name: String,
+    /// Free text shown by `motorlex check`.
+    #[serde(default)]
+    pub description: String,
+    /// Master seed of every random stream.
+    #[serde(default = "defaults::seed")]
+    pub seed: u64,
+    /// Repetitions of each condition (>= 1).
+    #[serde(default = "defaults::reps")]
+    pub reps: i64,
+    /// Iterations per robot and repetition (one word or gesture and its reward each).
+    pub iterations: i64,
+    /// Moving-average window m of Eq. 4, in iterations (1..=iterations).
+    #[serde(default = "defaults::window")]
+    pub window: i64,
+    /// The robot's needs (the motivation space), e.g. thirst, hunger, boredom.
+    pub needs: Vec<String>,
+    /// The innate proto-words the robot can babble.
+    pub proto_words: Vec<String>,
+    /// The objects on the table.
+    pub objects: Vec<Object>,
+    /// How many agents each repetition's world holds.
+    #[serde(default)]
+    pub population: Population,
+    /// The robots' learning and body parameters.
+    #[serde(default)]
+    pub robot: Robot,
+    /// The caregivers' habits.
+    #[serde(default)]
+    pub caregiver: Caregiver,
+    /// The conditions compared (at least one).
+    pub conditions: Vec<Condition>,
+}
+
+/// An object: what it looks like, what it is good for, where it stands.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Object {
+    /// Its real name, the word the caregiver uses (a noun).
+    pub name: String,
+    /// The need it satisfies (one of `needs`).
+    pub affords: String,
+    /// Visual features the robot extracts (same length for every object, finite).
+    pub features: Vec<f32>,
+    /// Position in the robot's frame, metres (x forward, y left, z up).
+    pub position: (f32, f32, f32),
+}
+
+/// Agents per repetition: robots are assigned to caregivers in turn (robot i to caregiver
+/// i mod caregivers), and a caregiver's memory is shared by the robots it attends.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Population {
+    /// Robots per repetition (>= 1).
+    pub robots: u32,
+    /// Caregivers per repetition (1..=robots).
+    pub caregivers: u32,
+}
+
+impl Default for Population {
+    fn default() -> Self {
+        Self { robots: 1, caregivers: 1 }
+    }
+}
+
+/// The robot's parameters.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Robot {
+    /// Where the robot's shoulder is, metres.
+    pub position: (f32, f32, f32),
+    /// Reach radius from `position`, metres: an object farther away cannot be held or taken.
+    pub reach_radius: f32,
+    /// The bandit's h of Eq. 2 (>= 1): values converge to h times the reward.
+    pub h: f32,
+    /// Probability of a uniformly random word or gesture instead of the greedy one (0..=1).
+    pub epsilon: f32,
+    /// Initial Q-values of the first context, drawn uniformly in [min, max).
+    pub initial_q: (f32, f32),
+    /// Q-value of a newly acquired word in every context.
+    pub new_word_q: f32,
+    /// Reward when the obtained object satisfies the active need.
+    pub reward_success: f32,
+    /// Reward otherwise (wrong object, nothing obtained).
+    pub reward_failure: f32,
+    /// Whether a name heard after a success inherits the credit of the word or gesture that
+    /// obtained the object (the robot adopts the caregiver's word for what it asked).
+    pub name_credit: bool,
+    /// LMS learning rate ε of the affordance perceptron (features -> need), Eq. 1.
+    pub affordance_rate: f32,
+    /// LMS learning rate ε of the naming perceptron (features -> word), Eq. 1.
+    pub naming_rate: f32,
+}
+
+impl Default for Robot {
+    fn default() -> Self {
+        Self {
+            position: (0.0, 0.0, 0.0),
+            reach_radius: 0.6,
+            h: 4.0,
+            epsilon: 0.0,
+            initial_q: (0.0, 1.0),
+            new_word_q: 0.0,
+            reward_success: 1.0,
+            reward_failure: -1.0,
+            name_credit: true,
+            affordance_rate: 0.1,
+            naming_rate: 0.1,
+        }
+    }
+}
+
+/// The caregiver's habits.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Caregiver {
+    /// The caregiver bandit's h (>= 1), same rule as the robot's.
+    pub h: f32,
+    /// Initial value, for a gesture at object o, of handing over o (0 = no hint from gestures).
+    pub gesture_prior: f32,
+    /// Whether the caregiver hands over an object when it hears its real name.
+    pub understands_names: bool,
+    /// The label for a gesture; `{verb}` and `{object}` are replaced by the gesture's verb
+    /// and the object's name, and the phrase is split into words at spaces.
+    pub label: String,
+}
+
+impl Default for Caregiver {
+    fn default() -> Self {
+        Self {
+            h: 4.0,
+            gesture_prior: 1.0,
+            understands_names: true,
+            label: "you {verb} the {object}".to_owned(),
+        }
+    }
+}
+
+/// One condition of the experiment.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Condition {
+    /// Its name in the outputs, e.g. `words_only`.
+    pub name: String,
+    /// The gestures the robot can make besides speaking (empty: words only).
+    #[serde(default)]
+    pub gestures: Vec<Gesture>,
+    /// Whether the caregiver is there at iteration 1.
+    #[serde(default = "defaults::yes")]
+    pub initially_present: bool,
+    /// When the caregiver leaves and comes back, in iteration order.
+    #[serde(default)]
+    pub presence: Vec<Presence>,
+}
+
+/// A change of the caregiver's presence.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum Presence {
+    /// The caregiver is gone from iteration `at` on.
+    Leave {
+        /// First iteration without the caregiver (1-based).
+        at: u32,
+    },
+    /// The caregiver is back from iteration `at` on.
+    Return {
+        /// First iteration with the caregiver again (1-based).
+        at: u32,
+    },
+}
+
+mod defaults {
+    pub fn seed() -> u64 {
+        1
+    }
+    pub fn reps() -> i64 {
+        20
+    }
+    pub fn window() -> i64 {
+        50
+    }
+    pub fn yes() -> bool {
+        true
+    }
+}
+
+/// Reads, parses and validates a scenario file.
+pub fn load(path: &Path) -> Result<Setup, Diagnostics> {
+    let src = std::fs::read_to_string(path).map_err(|e| {
+        Diagnostics(vec![Located {
+            path: path.to_owned(),
+            line: 1,
+            col: 1,
+            message: format!("cannot read the scenario: {e}"),
+        }])
+    })?;
+    parse(path, &src)
+}
+
+/// Parses and validates scenario text; `path` is only used in messages.
+pub fn parse(path: &Path, src: &str) -> Result<Setup, Diagnostics> {
+    let scenario: Scenario = ron::from_str(src).map_err(|e| {
+        Diagnostics(vec![Located {
+            path: path.to_owned(),
+            line: e.span.start.line.max(1),
+            col: e.span.start.col.max(1),
+            message: e.code.to_string(),
+        }])
+    })?;
+    compile::compile(&scenario).map_err(|problems| {
+        Diagnostics(
+            problems
+                .into_iter()
+                .map(|(steps, message)| {
+                    let (line, col) = locate::line_col(src, locate::locate(src, &steps));
+                    Located { path: path.to_owned(), line, col, message }
+                })
+                .collect(),
+        )
+    })
+}

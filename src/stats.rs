@@ -1,0 +1,132 @@
+//! Statistics of the paper's evaluation: moving-average reward (Eq. 4), convergence time,
+//! sample moments and Welch's t-test.
+
+use serde::Serialize;
+use statrs::distribution::{ContinuousCDF, StudentsT};
+
+/// The paper's moving average (Eq. 4): at iteration n (1-based), the mean of the last
+/// `min(n, window)` rewards. Writes one value per reward into `out`.
+pub fn moving_average(rewards: &[f32], window: usize, out: &mut Vec<f64>) {
+    out.clear();
+    let mut sum = 0.0f64;
+    for (i, &r) in rewards.iter().enumerate() {
+        sum += f64::from(r);
+        if i >= window {
+            sum -= f64::from(rewards[i - window]);
+        }
+        out.push(sum / (i + 1).min(window) as f64);
+    }
+}
+
+/// Convergence time of a curve within the phase `start..=end` (1-based iterations): the first
+/// iteration, at or after the curve's low point in the phase, at which the curve reaches 90 %
+/// of its value at the phase's end. `None` when that final value is not positive or is never
+/// reached.
+pub fn convergence(curve: &[f64], start: usize, end: usize) -> Option<usize> {
+    let phase = curve.get(start.checked_sub(1)?..end)?;
+    let last = *phase.last()?;
+    if last <= 0.0 {
+        return None;
+    }
+    let low = phase
+        .iter()
+        .enumerate()
+        .fold(0, |low, (i, &v)| if v < phase[low] { i } else { low });
+    let threshold = 0.9 * last;
+    phase[low..].iter().position(|&v| v >= threshold).map(|i| start + low + i)
+}
+
+/// Mean and sample standard deviation (n - 1 in the denominator; 0 for fewer than two values).
+pub fn mean_sd(values: &[f64]) -> (f64, f64) {
+    let n = values.len() as f64;
+    if values.is_empty() {
+        return (0.0, 0.0);
+    }
+    let mean = values.iter().sum::<f64>() / n;
+    if values.len() < 2 {
+        return (mean, 0.0);
+    }
+    let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0);
+    (mean, var.sqrt())
+}
+
+/// The result of Welch's unequal-variance t-test.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Welch {
+    /// The t statistic, (mean a - mean b) / standard error; `None` when both samples are constant.
+    pub t: Option<f64>,
+    /// Welch–Satterthwaite degrees of freedom; `None` when both samples are constant.
+    pub df: Option<f64>,
+    /// Two-sided p-value; for two constant samples, 0 if their means differ and 1 otherwise.
+    pub p: f64,
+}
+
+/// Welch's two-sample t-test of `a` against `b` (each needs at least two values).
+pub fn welch(a: &[f64], b: &[f64]) -> Option<Welch> {
+    if a.len() < 2 || b.len() < 2 {
+        return None;
+    }
+    let ((ma, sa), (mb, sb)) = (mean_sd(a), mean_sd(b));
+    let (va, vb) = (sa * sa / a.len() as f64, sb * sb / b.len() as f64);
+    let se2 = va + vb;
+    if se2 == 0.0 {
+        let p = if ma == mb { 1.0 } else { 0.0 };
+        return Some(Welch { t: None, df: None, p });
+    }
+    let t = (ma - mb) / se2.sqrt();
+    let df = se2 * se2
+        / (va * va / (a.len() as f64 - 1.0) + vb * vb / (b.len() as f64 - 1.0));
+    let dist = StudentsT::new(0.0, 1.0, df).ok()?;
+    let p = (2.0 * dist.sf(t.abs())).min(1.0);
+    Some(Welch { t: Some(t), df: Some(df), p })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn moving_average_follows_equation_four() {
+        let mut out = Vec::new();
+        moving_average(&[1.0, -1.0, 1.0, 1.0, 1.0], 3, &mut out);
+        let expected = [1.0, 0.0, 1.0 / 3.0, 1.0 / 3.0, 1.0];
+        for (o, e) in out.iter().zip(expected) {
+            assert!((o - e).abs() < 1e-12, "{out:?}");
+        }
+    }
+
+    #[test]
+    fn convergence_starts_from_the_low_point() {
+        // Falls to -1 at iteration 3, then climbs to 1.0; 0.9 is first reached at iteration 6.
+        let curve = [0.95, 0.0, -1.0, 0.0, 0.5, 0.9, 1.0, 1.0];
+        assert_eq!(convergence(&curve, 1, 8), Some(6));
+        assert_eq!(convergence(&curve, 4, 8), Some(6));
+        assert_eq!(convergence(&curve, 4, 5), Some(5));
+        assert_eq!(convergence(&[-1.0, -0.5], 1, 2), None, "a negative end never converges");
+        assert_eq!(convergence(&curve, 5, 20), None, "a phase past the curve");
+    }
+
+    #[test]
+    fn welch_matches_a_known_value() {
+        // SciPy: ttest_ind([1,2,3,4,5], [2,4,6,8,10], equal_var=False) gives
+        // t = -1.897367, df = 5.882353, p = 0.107531.
+        let w = welch(&[1.0, 2.0, 3.0, 4.0, 5.0], &[2.0, 4.0, 6.0, 8.0, 10.0]).unwrap();
+        assert!((w.t.unwrap() + 1.897_367).abs() < 1e-5, "{w:?}");
+        assert!((w.df.unwrap() - 5.882_353).abs() < 1e-5, "{w:?}");
+        assert!((w.p - 0.107_531).abs() < 1e-5, "{w:?}");
+    }
+
+    #[test]
+    fn welch_of_constant_samples() {
+        let w = welch(&[0.0, 0.0], &[4.0, 4.0]).unwrap();
+        assert_eq!((w.t, w.p), (None, 0.0));
+        assert_eq!(welch(&[1.0], &[1.0, 2.0]), None);
+    }
+
+    #[test]
+    fn sample_sd_uses_n_minus_one() {
+        let (m, s) = mean_sd(&[2.0, 4.0, 4.0, 4.0, 5.0, 5.0, 7.0, 9.0]);
+        assert_eq!(m, 5.0);
+        assert!((s - 2.138_089_935).abs() < 1e-9);
+    }
+}

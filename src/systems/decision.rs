@@ -1,0 +1,68 @@
+//! Decision and action stages: the robot picks what to do, and its gestures act on objects.
+
+use crate::robot::{aim, context_of, Act, Arm};
+use crate::world::{
+    Affordance, Attempt, Features, Intent, Memory, Motivation, Percept, Repertoire, Rules, Stream,
+    Surroundings,
+};
+use rand::RngExt;
+use bevy_ecs::prelude::*;
+
+/// Finds (or creates) the context row of each robot's situation and chooses greedily among
+/// its words and gestures; a gesture is aimed by the affordance perceptron.
+pub fn decide(
+    rules: Res<Rules>,
+    objects: Query<&Features>,
+    mut robots: Query<(
+        &Motivation,
+        &Percept,
+        &Surroundings,
+        &Repertoire,
+        &Affordance,
+        &mut Memory,
+        &mut Stream,
+        &mut Intent,
+    )>,
+) {
+    let setup = &rules.setup;
+    let (needs, count) = (setup.needs.len(), setup.objects.len());
+    let (low, high) = setup.robot.initial_q;
+    let epsilon = setup.robot.epsilon;
+    for (motivation, percept, surroundings, repertoire, affordance, mut memory, mut rng, mut intent) in &mut robots {
+        let Some(need) = motivation.active else { continue };
+        let context = context_of(need, percept.caregiver_present, percept.within_reach, needs, count);
+        let rng = &mut rng.0;
+        let row = memory.0.row_for(context, |row| {
+            for q in row {
+                *q = if high > low { rng.random_range(low..high) } else { low };
+            }
+        });
+        let arm = memory.0.choose(row, epsilon, rng);
+        let act = match repertoire.0[arm] {
+            Arm::Word(word) => Act::Say(word),
+            Arm::Gesture(gesture) => {
+                let seen = surroundings.0.iter().filter_map(|&o| objects.get(o).ok().map(|f| f.0.as_slice()));
+                match aim(&affordance.0, need, seen, rng) {
+                    Some(target) => Act::Gesture(gesture, target),
+                    None => Act::Idle,
+                }
+            }
+        };
+        *intent = Intent { row: row as u16, arm: arm as u16, act };
+    }
+}
+
+/// Carries out gestures: a target out of reach defeats a gesture that needs reach; a take
+/// within reach brings the object to the robot.
+pub fn act(mut robots: Query<(&Intent, &Percept, &mut Attempt)>) {
+    for (intent, percept, mut attempt) in &mut robots {
+        *attempt = match intent.act {
+            Act::Gesture(gesture, target) => {
+                let reached = !gesture.needs_reach() || percept.within_reach & (1 << target) != 0;
+                let taken = (reached && gesture == crate::lexicon::Gesture::Take).then_some(target);
+                Attempt { reached, taken }
+            }
+            Act::Say(_) | Act::Idle => Attempt { reached: true, taken: None },
+        };
+    }
+}

@@ -1,0 +1,233 @@
+//! Components of robots, their needs, objects and caregivers, and the world's resources.
+//!
+//! Every component is serde-serializable: a world's whole state can be written out.
+
+use crate::bandit::ContextualBandit;
+use crate::caregiver::{CaregiverMind, PresenceSchedule, Stimulus};
+use crate::lexicon::{Gesture, WordId, WordSet};
+use crate::lms::Lms;
+use crate::rng::AgentRng;
+use crate::robot::{Act, Arm};
+use crate::scenario::Setup;
+use bevy_ecs::prelude::*;
+use glam::Vec3;
+use serde::{Deserialize, Serialize};
+use std::sync::Arc;
+
+/// Which repetition and which robot of it an entity is.
+#[derive(Component, Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
+pub struct RobotId {
+    /// Repetition index, from 0.
+    pub rep: u32,
+    /// Robot index within the repetition, from 0.
+    pub index: u32,
+}
+
+/// Which repetition and which caregiver of it an entity is.
+#[derive(Component, Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
+pub struct CaregiverId {
+    /// Repetition index, from 0.
+    pub rep: u32,
+    /// Caregiver index within the repetition, from 0.
+    pub index: u32,
+}
+
+/// Which repetition an object belongs to and its index on that table.
+#[derive(Component, Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
+pub struct ObjectId {
+    /// Repetition index, from 0.
+    pub rep: u32,
+    /// Object index (as in the scenario).
+    pub index: u8,
+}
+
+/// An agent's own random stream, derived from (seed, condition, repetition, role, index).
+#[derive(Component, Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Stream(pub AgentRng);
+
+/// The robot's motivation: the need it is trying to satisfy, if one is active.
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Motivation {
+    /// Index of the active need.
+    pub active: Option<u8>,
+}
+
+/// A need entity's link to its robot.
+#[derive(Component, Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[relationship(relationship_target = Needs)]
+pub struct NeedOf(pub Entity);
+
+/// A robot's need entities, in need-index order.
+#[derive(Component, Debug, PartialEq, Eq, Serialize)]
+#[relationship_target(relationship = NeedOf)]
+pub struct Needs(Vec<Entity>);
+
+/// Which need of the motivation space a need entity is.
+#[derive(Component, Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Need {
+    /// Need index (as in the scenario).
+    pub index: u8,
+}
+
+/// A need's drive level: 1 while it is the active need, 0 otherwise.
+#[derive(Component, Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Drive(pub f32);
+
+/// The robot's body as far as reaching goes.
+#[derive(Component, Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Body {
+    /// Shoulder position, metres.
+    pub position: Vec3,
+    /// Reach radius, metres.
+    pub reach_radius: f32,
+}
+
+/// The objects on the robot's table, in object-index order.
+#[derive(Component, Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Surroundings(pub Vec<Entity>);
+
+/// A robot's link to the caregiver attending it.
+#[derive(Component, Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[relationship(relationship_target = Wards)]
+pub struct CaredBy(pub Entity);
+
+/// The robots a caregiver attends, in spawn order.
+#[derive(Component, Debug, PartialEq, Eq, Serialize)]
+#[relationship_target(relationship = CaredBy)]
+pub struct Wards(Vec<Entity>);
+
+/// What the robot perceives: the caregiver's presence and which objects are within reach.
+#[derive(Component, Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Percept {
+    /// Whether the caregiver is there.
+    pub caregiver_present: bool,
+    /// Bit i set: object i is within reach.
+    pub within_reach: u64,
+    /// The scene revision `within_reach` was computed at.
+    pub revision: u64,
+}
+
+/// The robot's bandit memory: a Q-row per context, a column per arm.
+#[derive(Component, Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Memory(pub ContextualBandit);
+
+/// The robot's arms, one per Q-table column: proto-words, gestures, then acquired nouns.
+#[derive(Component, Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Repertoire(pub Vec<Arm>);
+
+/// The grounded words the robot has acquired (nouns and verbs).
+#[derive(Component, Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Lexicon(pub WordSet);
+
+/// The affordance perceptron: visual features -> need satisfied.
+#[derive(Component, Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Affordance(pub Lms);
+
+/// The naming perceptron: visual features -> word.
+#[derive(Component, Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Naming(pub Lms);
+
+/// This iteration's decision.
+#[derive(Component, Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Intent {
+    /// Q-table row of the context.
+    pub row: u16,
+    /// Chosen arm.
+    pub arm: u16,
+    /// What the robot does.
+    pub act: Act,
+}
+
+/// The physical result of this iteration's act.
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Attempt {
+    /// Whether a gesture's target was within reach (true for gestures that need none).
+    pub reached: bool,
+    /// The object the robot got by itself (a successful take).
+    pub taken: Option<u8>,
+}
+
+/// What passed between the robot and its caregiver this iteration.
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Exchange {
+    /// The caregiver's bandit key, when it chose what to give by its bandit.
+    pub stimulus: Option<Stimulus>,
+    /// The object the caregiver handed over.
+    pub given: Option<u8>,
+    /// The caregiver's label for the robot's gesture: (gesture, object).
+    pub label: Option<(Gesture, u8)>,
+    /// The object the caregiver named after a success.
+    pub name_heard: Option<u8>,
+}
+
+/// The outcome of this iteration, shown by the antennas.
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Feedback {
+    /// The object the robot ended up with.
+    pub obtained: Option<u8>,
+    /// The reward of the iteration.
+    pub reward: f32,
+    /// Whether the active need was satisfied (antennas: happy; otherwise frustrated).
+    pub satisfied: bool,
+}
+
+/// One iteration of a robot's life, for the metrics.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Step {
+    /// The active need.
+    pub need: u8,
+    /// Whether it was satisfied.
+    pub satisfied: bool,
+    /// The reward.
+    pub reward: f32,
+}
+
+/// The robot's iterations so far.
+#[derive(Component, Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct History(pub Vec<Step>);
+
+/// An object's name.
+#[derive(Component, Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ObjectName(pub WordId);
+
+/// An object's visual features.
+#[derive(Component, Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Features(pub Vec<f32>);
+
+/// The need an object satisfies.
+#[derive(Component, Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Affords(pub u8);
+
+/// An object's position in the robot's frame, metres.
+#[derive(Component, Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Position(pub Vec3);
+
+/// The caregiver's bandit.
+#[derive(Component, Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Mind(pub CaregiverMind);
+
+/// Whether the caregiver is there now, and when it will be.
+#[derive(Component, Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Presence {
+    /// The schedule.
+    pub schedule: PresenceSchedule,
+    /// Presence at the current iteration.
+    pub present: bool,
+}
+
+/// The common clock: the iteration being played (1-based; 0 before the first).
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Clock(pub u32);
+
+/// Incremented whenever an object moves, so that perception recomputes reach.
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SceneRevision(pub u64);
+
+/// The validated scenario and the condition this world plays.
+#[derive(Resource, Clone, Debug)]
+pub struct Rules {
+    /// The scenario.
+    pub setup: Arc<Setup>,
+    /// Index of the condition in `setup.conditions`.
+    pub condition: usize,
+}

@@ -1,0 +1,12 @@
+//! The ECS world: its components, how a repetition's agents are spawned, the schedule, and
+//! the world's state as one serializable value.
+
+mod components;
+mod schedule;
+mod snapshot;
+mod spawn;
+
+pub use components::*;
+pub use schedule::{schedule, Stage, Tick};
+pub use snapshot::{snapshot, WorldState};
+pub use spawn::{new_world, spawn_rep};

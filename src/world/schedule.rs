@@ -1,0 +1,61 @@
+//! The one schedule of a world: ordered stages, each a set of systems.
+
+use crate::systems;
+use bevy_ecs::prelude::*;
+use bevy_ecs::schedule::ScheduleLabel;
+
+/// The label of the per-iteration schedule.
+#[derive(ScheduleLabel, Clone, Debug, PartialEq, Eq, Hash)]
+pub struct Tick;
+
+/// The stages of one iteration, run in this order.
+#[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Stage {
+    /// The clock advances, caregivers come and go, needs are drawn.
+    Motivation,
+    /// Robots see the caregiver and what is within reach.
+    Perception,
+    /// Robots pick a context row, a word or gesture, and a target.
+    Decision,
+    /// Gestures act on objects.
+    Action,
+    /// Caregivers hand over objects and label gestures.
+    Caregiver,
+    /// Rewards are settled and caregivers learn from the robots' feedback.
+    Outcome,
+    /// Robots update their Q-values, perceptrons and lexicons.
+    Learning,
+    /// Iterations are recorded.
+    Metrics,
+}
+
+/// Builds the schedule: every system in its stage, the stages chained.
+pub fn schedule() -> Schedule {
+    let mut schedule = Schedule::new(Tick);
+    schedule.configure_sets(
+        (
+            Stage::Motivation,
+            Stage::Perception,
+            Stage::Decision,
+            Stage::Action,
+            Stage::Caregiver,
+            Stage::Outcome,
+            Stage::Learning,
+            Stage::Metrics,
+        )
+            .chain(),
+    );
+    schedule.add_systems((
+        (systems::advance_clock, systems::update_presence, systems::draw_needs)
+            .chain()
+            .in_set(Stage::Motivation),
+        systems::perceive.in_set(Stage::Perception),
+        systems::decide.in_set(Stage::Decision),
+        systems::act.in_set(Stage::Action),
+        systems::respond.in_set(Stage::Caregiver),
+        (systems::settle, systems::observe).chain().in_set(Stage::Outcome),
+        systems::learn.in_set(Stage::Learning),
+        systems::record.in_set(Stage::Metrics),
+    ));
+    schedule
+}

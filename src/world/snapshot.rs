@@ -1,0 +1,155 @@
+//! The whole state of a world as one serializable value: every component of every entity,
+//! random streams included, in a stable order.
+
+use super::components::*;
+use bevy_ecs::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// A robot entity and all its components (its `Needs` and its caregiver's `Wards` follow from
+/// the `NeedOf` and `CaredBy` links).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[allow(missing_docs)]
+pub struct RobotState {
+    pub entity: Entity,
+    pub id: RobotId,
+    pub stream: Stream,
+    pub motivation: Motivation,
+    pub body: Body,
+    pub surroundings: Surroundings,
+    pub cared_by: CaredBy,
+    pub percept: Percept,
+    pub memory: Memory,
+    pub repertoire: Repertoire,
+    pub lexicon: Lexicon,
+    pub affordance: Affordance,
+    pub naming: Naming,
+    pub intent: Intent,
+    pub attempt: Attempt,
+    pub exchange: Exchange,
+    pub feedback: Feedback,
+    pub history: History,
+}
+
+/// A need entity and its components.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[allow(missing_docs)]
+pub struct NeedState {
+    pub entity: Entity,
+    pub need_of: NeedOf,
+    pub need: Need,
+    pub drive: Drive,
+}
+
+/// An object entity and its components.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[allow(missing_docs)]
+pub struct ObjectState {
+    pub entity: Entity,
+    pub id: ObjectId,
+    pub name: ObjectName,
+    pub features: Features,
+    pub affords: Affords,
+    pub position: Position,
+}
+
+/// A caregiver entity and its components.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[allow(missing_docs)]
+pub struct CaregiverState {
+    pub entity: Entity,
+    pub id: CaregiverId,
+    pub stream: Stream,
+    pub mind: Mind,
+    pub presence: Presence,
+}
+
+/// Everything in a world: resources, then entities by kind, each in entity order.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct WorldState {
+    /// The common clock.
+    pub clock: Clock,
+    /// The scene revision.
+    pub scene_revision: SceneRevision,
+    /// Robots.
+    pub robots: Vec<RobotState>,
+    /// Needs.
+    pub needs: Vec<NeedState>,
+    /// Objects.
+    pub objects: Vec<ObjectState>,
+    /// Caregivers.
+    pub caregivers: Vec<CaregiverState>,
+}
+
+fn sorted<T>(mut items: Vec<T>, key: impl Fn(&T) -> Entity) -> Vec<T> {
+    items.sort_by_key(|item| key(item).index());
+    items
+}
+
+/// Captures the state of `world`.
+pub fn snapshot(world: &mut World) -> WorldState {
+    let robots = world
+        .query::<(
+            Entity,
+            (&RobotId, &Stream, &Motivation, &Body, &Surroundings, &CaredBy, &Percept),
+            (&Memory, &Repertoire, &Lexicon, &Affordance, &Naming),
+            (&Intent, &Attempt, &Exchange, &Feedback, &History),
+        )>()
+        .iter(world)
+        .map(|(entity, a, b, c)| RobotState {
+            entity,
+            id: *a.0,
+            stream: a.1.clone(),
+            motivation: *a.2,
+            body: *a.3,
+            surroundings: a.4.clone(),
+            cared_by: *a.5,
+            percept: *a.6,
+            memory: b.0.clone(),
+            repertoire: b.1.clone(),
+            lexicon: b.2.clone(),
+            affordance: b.3.clone(),
+            naming: b.4.clone(),
+            intent: *c.0,
+            attempt: *c.1,
+            exchange: *c.2,
+            feedback: *c.3,
+            history: c.4.clone(),
+        })
+        .collect();
+    let needs = world
+        .query::<(Entity, &NeedOf, &Need, &Drive)>()
+        .iter(world)
+        .map(|(entity, need_of, need, drive)| NeedState { entity, need_of: *need_of, need: *need, drive: *drive })
+        .collect();
+    let objects = world
+        .query::<(Entity, &ObjectId, &ObjectName, &Features, &Affords, &Position)>()
+        .iter(world)
+        .map(|(entity, id, name, features, affords, position)| ObjectState {
+            entity,
+            id: *id,
+            name: *name,
+            features: features.clone(),
+            affords: *affords,
+            position: *position,
+        })
+        .collect();
+    let caregivers = world
+        .query::<(Entity, &CaregiverId, &Stream, &Mind, &Presence)>()
+        .iter(world)
+        .map(|(entity, id, stream, mind, presence)| CaregiverState {
+            entity,
+            id: *id,
+            stream: stream.clone(),
+            mind: mind.clone(),
+            presence: presence.clone(),
+        })
+        .collect();
+    WorldState {
+        clock: *world.resource::<Clock>(),
+        scene_revision: *world.resource::<SceneRevision>(),
+        robots: sorted(robots, |r| r.entity),
+        needs: sorted(needs, |n| n.entity),
+        objects: sorted(objects, |o| o.entity),
+        caregivers: sorted(caregivers, |c| c.entity),
+    }
+}

@@ -1,0 +1,108 @@
+//! Building worlds: resources, then each repetition's objects, caregivers, robots and needs.
+
+use super::components::*;
+use crate::bandit::ContextualBandit;
+use crate::caregiver::CaregiverMind;
+use crate::lexicon::{Gesture, WordSet};
+use crate::lms::Lms;
+use crate::rng::{stream, Role};
+use crate::robot::{Act, Arm};
+use crate::scenario::Setup;
+use bevy_ecs::prelude::*;
+use std::sync::Arc;
+
+/// An empty world playing condition `condition` of `setup`, with its resources.
+pub fn new_world(setup: Arc<Setup>, condition: usize) -> World {
+    let mut world = World::new();
+    world.insert_resource(Rules { setup, condition });
+    world.insert_resource(Clock::default());
+    world.insert_resource(SceneRevision::default());
+    world
+}
+
+/// Spawns repetition `rep` into `world`: its objects, caregivers, robots (robot i attended by
+/// caregiver i mod caregivers) and each robot's need entities. Returns the robots.
+pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
+    let rules = world.resource::<Rules>().clone();
+    let setup = &rules.setup;
+    let condition = &setup.conditions[rules.condition];
+    let objects: Vec<Entity> = setup
+        .objects
+        .iter()
+        .enumerate()
+        .map(|(i, o)| {
+            world
+                .spawn((
+                    ObjectId { rep, index: i as u8 },
+                    ObjectName(o.name),
+                    Features(o.features.clone()),
+                    Affords(o.affords),
+                    Position(o.position),
+                ))
+                .id()
+        })
+        .collect();
+    let caregivers: Vec<Entity> = (0..setup.caregivers)
+        .map(|index| {
+            world
+                .spawn((
+                    CaregiverId { rep, index },
+                    Stream(stream(setup.seed, condition.key, rep, Role::Caregiver, index)),
+                    Mind(CaregiverMind::new(
+                        setup.dictionary.len(),
+                        setup.objects.len(),
+                        setup.caregiver.gesture_prior,
+                    )),
+                    Presence {
+                        schedule: condition.presence.clone(),
+                        present: condition.presence.initially_present,
+                    },
+                ))
+                .id()
+        })
+        .collect();
+    let arms: Vec<Arm> = setup
+        .proto_words
+        .iter()
+        .map(|&w| Arm::Word(w))
+        .chain(Gesture::ALL.into_iter().filter(|g| condition.gestures.contains(g)).map(Arm::Gesture))
+        .collect();
+    let capacity = arms.len() + setup.objects.len();
+    let features = setup.objects[0].features.len();
+    let words = setup.dictionary.len();
+    (0..setup.robots)
+        .map(|index| {
+            let robot = world
+                .spawn((
+                    (
+                        RobotId { rep, index },
+                        Stream(stream(setup.seed, condition.key, rep, Role::Robot, index)),
+                        Motivation::default(),
+                        Body { position: setup.robot.position, reach_radius: setup.robot.reach_radius },
+                        Surroundings(objects.clone()),
+                        CaredBy(caregivers[(index % setup.caregivers) as usize]),
+                        Percept { caregiver_present: false, within_reach: 0, revision: u64::MAX },
+                    ),
+                    (
+                        Memory(ContextualBandit::new(arms.len(), capacity)),
+                        Repertoire(arms.clone()),
+                        Lexicon(WordSet::with_words(words)),
+                        Affordance(Lms::new(features, setup.needs.len(), setup.robot.affordance_rate)),
+                        Naming(Lms::new(features, words, setup.robot.naming_rate)),
+                    ),
+                    (
+                        Intent { row: 0, arm: 0, act: Act::Idle },
+                        Attempt::default(),
+                        Exchange::default(),
+                        Feedback::default(),
+                        History(Vec::with_capacity(setup.iterations as usize)),
+                    ),
+                ))
+                .id();
+            for index in 0..setup.needs.len() {
+                world.spawn((NeedOf(robot), Need { index: index as u8 }, Drive(0.0)));
+            }
+            robot
+        })
+        .collect()
+}
