@@ -11,29 +11,43 @@ pub fn discounted_update(q: f32, reward: f32, h: f32) -> f32 {
     (h - 1.0) / h * q + reward
 }
 
+/// The largest value, in eight independent lanes so the comparisons do not wait on each other.
+fn max(values: &[f32]) -> Option<f32> {
+    let first = *values.first()?;
+    let mut lanes = [first; 8];
+    let chunks = values.chunks_exact(8);
+    let rest = chunks.remainder();
+    for chunk in chunks {
+        for (lane, &v) in lanes.iter_mut().zip(chunk) {
+            *lane = lane.max(v);
+        }
+    }
+    for (lane, &v) in lanes.iter_mut().zip(rest) {
+        *lane = lane.max(v);
+    }
+    lanes.into_iter().reduce(f32::max)
+}
+
 /// Index of the largest value, ties broken uniformly at random; `None` for an empty slice.
 ///
 /// Draws from `rng` only when there is a tie, so a tie-free choice consumes no randomness.
 pub fn argmax_random_tie<R: Rng + ?Sized>(values: &[f32], rng: &mut R) -> Option<usize> {
-    let (mut best, mut best_value) = (0, *values.first()?);
-    let mut ties = 1u32;
-    for (i, &v) in values.iter().enumerate().skip(1) {
-        if v > best_value {
-            (best, best_value, ties) = (i, v, 1);
-        } else if v == best_value {
+    // Two branch-light passes: the maximum, then its first index and how many share it.
+    let best = max(values)?;
+    let (mut first, mut ties) = (0, 0u32);
+    for (i, &v) in values.iter().enumerate() {
+        if v == best {
+            if ties == 0 {
+                first = i;
+            }
             ties += 1;
         }
     }
-    if ties == 1 {
-        return Some(best);
+    if ties <= 1 {
+        return Some(first);
     }
-    let pick = rng.random_range(0..ties);
-    values
-        .iter()
-        .enumerate()
-        .filter(|&(_, &v)| v == best_value)
-        .nth(pick as usize)
-        .map(|(i, _)| i)
+    let pick = rng.random_range(0..ties) as usize;
+    values.iter().enumerate().filter(|&(_, &v)| v == best).nth(pick).map(|(i, _)| i)
 }
 
 /// Action values: one row per key, one column per arm, row-major with a fixed column capacity

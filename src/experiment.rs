@@ -15,7 +15,7 @@ use rayon::prelude::*;
 use std::sync::Arc;
 
 /// Most repetitions in one world.
-const MAX_BATCH: u32 = 256;
+const MAX_BATCH: u32 = 128;
 
 /// A robot's Q-table as it ended: its arms and one row per context.
 #[derive(Clone, Debug, PartialEq)]

@@ -31,16 +31,22 @@ impl Lms {
         w.iter().zip(x).map(|(w, x)| w * x).sum()
     }
 
-    /// One LMS step towards a one-hot target: output `hot` should be 1, every other 0.
-    pub fn train_one_hot(&mut self, x: &[f32], hot: usize) {
-        for j in 0..self.outputs {
-            let target = if j == hot { 1.0 } else { 0.0 };
-            let error = target - self.score(x, j);
-            let w = &mut self.weights[j * self.inputs..(j + 1) * self.inputs];
+    /// One LMS step towards a target that is 1 on the outputs in `hot` and 0 elsewhere.
+    pub fn train_hot(&mut self, x: &[f32], hot: &[usize]) {
+        let x = &x[..self.inputs];
+        for (j, w) in self.weights.chunks_exact_mut(self.inputs).enumerate() {
+            let predicted: f32 = w.iter().zip(x).map(|(w, x)| w * x).sum();
+            let target = if hot.contains(&j) { 1.0 } else { 0.0 };
+            let step = self.rate * (target - predicted);
             for (w, x) in w.iter_mut().zip(x) {
-                *w += self.rate * x * error;
+                *w += step * x;
             }
         }
+    }
+
+    /// One LMS step towards a one-hot target: output `hot` should be 1, every other 0.
+    pub fn train_one_hot(&mut self, x: &[f32], hot: usize) {
+        self.train_hot(x, &[hot]);
     }
 
     /// The output with the highest score for `x` (first on ties), `None` without outputs.
@@ -76,6 +82,17 @@ mod tests {
             assert_eq!(net.best(x), Some(*y));
             assert!((net.score(x, *y) - 1.0).abs() < 0.25, "score {}", net.score(x, *y));
         }
+    }
+
+    #[test]
+    fn a_two_hot_target_raises_both_outputs() {
+        let mut net = Lms::new(2, 3, 0.3);
+        for _ in 0..200 {
+            net.train_hot(&[1.0, 0.5], &[0, 2]);
+        }
+        let x = [1.0, 0.5];
+        assert!((net.score(&x, 0) - 1.0).abs() < 1e-3 && (net.score(&x, 2) - 1.0).abs() < 1e-3);
+        assert!(net.score(&x, 1).abs() < 1e-3);
     }
 
     #[test]

@@ -2,8 +2,7 @@
 
 use crate::robot::{aim, context_of, Act, Arm};
 use crate::world::{
-    Affordance, Attempt, Features, Intent, Memory, Motivation, Percept, Repertoire, Rules, Stream,
-    Surroundings,
+    Affordance, Attempt, Intent, Memory, Motivation, Percept, Repertoire, Rules, Sight, Stream,
 };
 use rand::RngExt;
 use bevy_ecs::prelude::*;
@@ -12,11 +11,10 @@ use bevy_ecs::prelude::*;
 /// its words and gestures; a gesture is aimed by the affordance perceptron.
 pub fn decide(
     rules: Res<Rules>,
-    objects: Query<&Features>,
     mut robots: Query<(
         &Motivation,
         &Percept,
-        &Surroundings,
+        &Sight,
         &Repertoire,
         &Affordance,
         &mut Memory,
@@ -28,7 +26,7 @@ pub fn decide(
     let (needs, count) = (setup.needs.len(), setup.objects.len());
     let (low, high) = setup.robot.initial_q;
     let epsilon = setup.robot.epsilon;
-    for (motivation, percept, surroundings, repertoire, affordance, mut memory, mut rng, mut intent) in &mut robots {
+    for (motivation, percept, sight, repertoire, affordance, mut memory, mut rng, mut intent) in &mut robots {
         let Some(need) = motivation.active else { continue };
         let context = context_of(need, percept.caregiver_present, percept.within_reach, needs, count);
         let rng = &mut rng.0;
@@ -41,8 +39,7 @@ pub fn decide(
         let act = match repertoire.0[arm] {
             Arm::Word(word) => Act::Say(word),
             Arm::Gesture(gesture) => {
-                let seen = surroundings.0.iter().filter_map(|&o| objects.get(o).ok().map(|f| f.0.as_slice()));
-                match aim(&affordance.0, need, seen, rng) {
+                match aim(&affordance.0, need, sight.objects(), rng) {
                     Some(target) => Act::Gesture(gesture, target),
                     None => Act::Idle,
                 }

@@ -2,8 +2,8 @@
 
 use crate::robot::{acquire, credit_name, Act};
 use crate::world::{
-    Affordance, Affords, Attempt, Exchange, Features, Feedback, History, Intent, Lexicon, Memory,
-    Motivation, Naming, Repertoire, Rules, Step, Surroundings,
+    Affordance, Affords, Attempt, Exchange, Feedback, History, Intent, Lexicon, Memory, Motivation,
+    Naming, Repertoire, Rules, Sight, Step, Surroundings,
 };
 use bevy_ecs::prelude::*;
 
@@ -30,17 +30,17 @@ pub fn settle(
     }
 }
 
-/// Learns from the iteration (Algorithm 1): the Q update, then on success the affordance and
-/// naming associations; every heard name or label grounds its words.
+/// Learns from the iteration (Algorithm 1): the Q update; on success the affordance of the
+/// object obtained and the word that obtained it; every name heard (after a success, or in a
+/// gesture's label) grounds a noun, and a label grounds its verb.
 pub fn learn(
     rules: Res<Rules>,
-    objects: Query<&Features>,
     mut robots: Query<(
         &Motivation,
         &Intent,
         &Exchange,
         &Feedback,
-        &Surroundings,
+        &Sight,
         &mut Memory,
         &mut Repertoire,
         &mut Lexicon,
@@ -50,40 +50,39 @@ pub fn learn(
 ) {
     let setup = &rules.setup;
     let params = &setup.robot;
-    let features_of = |surroundings: &Surroundings, object: u8| {
-        surroundings.0.get(usize::from(object)).and_then(|&e| objects.get(e).ok())
-    };
-    for (motivation, intent, exchange, feedback, surroundings, mut memory, mut repertoire, mut lexicon, mut affordance, mut naming) in
+    for (motivation, intent, exchange, feedback, sight, mut memory, mut repertoire, mut lexicon, mut affordance, mut naming) in
         &mut robots
     {
         let (Some(need), Act::Say(_) | Act::Gesture(..)) = (motivation.active, intent.act) else { continue };
         let (row, arm) = (usize::from(intent.row), usize::from(intent.arm));
         memory.0.update(row, arm, feedback.reward, params.h);
-        let mut heard = |object: u8, credited: bool, memory: &mut Memory, naming: &mut Naming, lexicon: &mut Lexicon| {
+        let obtained = feedback.obtained.filter(|_| feedback.satisfied);
+        let said = match intent.act {
+            Act::Say(word) => Some(usize::from(word)),
+            _ => None,
+        };
+        if let Some(object) = obtained {
+            affordance.0.train_one_hot(sight.of(object), usize::from(need));
+        }
+        if let Some((gesture, _)) = exchange.label {
+            lexicon.0.insert(setup.verbs[gesture as usize]);
+        }
+        let label = exchange.label.map(|(_, o)| o).filter(|&o| Some(o) != exchange.name_heard);
+        for object in [exchange.name_heard, label].into_iter().flatten() {
             let name = setup.objects[usize::from(object)].name;
             let name_arm = acquire(name, true, &mut lexicon.0, &mut repertoire.0, &mut memory.0, params.new_word_q);
-            if let Some(features) = features_of(surroundings, object) {
-                naming.0.train_one_hot(&features.0, usize::from(name));
-            }
-            if let (true, true, Some(name_arm)) = (credited, params.name_credit, name_arm) {
+            let got_it = obtained == Some(object);
+            if let (true, true, Some(name_arm)) = (got_it, params.name_credit, name_arm) {
                 credit_name(&mut memory.0, row, arm, name_arm, feedback.reward, params.h);
             }
-        };
-        if feedback.satisfied {
-            if let Some(features) = feedback.obtained.and_then(|o| features_of(surroundings, o)) {
-                affordance.0.train_one_hot(&features.0, usize::from(need));
-                if let Act::Say(word) = intent.act {
-                    naming.0.train_one_hot(&features.0, usize::from(word));
-                }
+            match said.filter(|_| got_it) {
+                Some(word) => naming.0.train_hot(sight.of(object), &[word, usize::from(name)]),
+                None => naming.0.train_one_hot(sight.of(object), usize::from(name)),
             }
         }
-        if let Some(object) = exchange.name_heard {
-            heard(object, true, &mut memory, &mut naming, &mut lexicon);
-        }
-        if let Some((gesture, object)) = exchange.label {
-            lexicon.0.insert(setup.verbs[gesture as usize]);
-            let credited = feedback.satisfied && feedback.obtained == Some(object) && exchange.name_heard != Some(object);
-            heard(object, credited, &mut memory, &mut naming, &mut lexicon);
+        let named = |o| exchange.name_heard == Some(o) || label == Some(o);
+        if let (Some(object), Some(word)) = (obtained.filter(|&o| !named(o)), said) {
+            naming.0.train_one_hot(sight.of(object), word);
         }
     }
 }

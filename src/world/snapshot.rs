@@ -18,6 +18,7 @@ pub struct RobotState {
     pub surroundings: Surroundings,
     pub cared_by: CaredBy,
     pub percept: Percept,
+    pub sight: Sight,
     pub memory: Memory,
     pub repertoire: Repertoire,
     pub lexicon: Lexicon,
@@ -90,7 +91,7 @@ pub fn snapshot(world: &mut World) -> WorldState {
     let robots = world
         .query::<(
             Entity,
-            (&RobotId, &Stream, &Motivation, &Body, &Surroundings, &CaredBy, &Percept),
+            (&RobotId, &Stream, &Motivation, &Body, &Surroundings, &CaredBy, &Percept, &Sight),
             (&Memory, &Repertoire, &Lexicon, &Affordance, &Naming),
             (&Intent, &Attempt, &Exchange, &Feedback, &History),
         )>()
@@ -104,6 +105,7 @@ pub fn snapshot(world: &mut World) -> WorldState {
             surroundings: a.4.clone(),
             cared_by: *a.5,
             percept: *a.6,
+            sight: a.7.clone(),
             memory: b.0.clone(),
             repertoire: b.1.clone(),
             lexicon: b.2.clone(),

@@ -70,6 +70,8 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
     let capacity = arms.len() + setup.objects.len();
     let features = setup.objects[0].features.len();
     let words = setup.dictionary.len();
+    // Proto-words and nouns are interned first, so the naming outputs are word ids 0..utterable.
+    let utterable = setup.proto_words.len() + setup.objects.len();
     (0..setup.robots)
         .map(|index| {
             let robot = world
@@ -82,13 +84,14 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                         Surroundings(objects.clone()),
                         CaredBy(caregivers[(index % setup.caregivers) as usize]),
                         Percept { caregiver_present: false, within_reach: 0, revision: u64::MAX },
+                        Sight::default(),
                     ),
                     (
                         Memory(ContextualBandit::new(arms.len(), capacity)),
                         Repertoire(arms.clone()),
                         Lexicon(WordSet::with_words(words)),
                         Affordance(Lms::new(features, setup.needs.len(), setup.robot.affordance_rate)),
-                        Naming(Lms::new(features, words, setup.robot.naming_rate)),
+                        Naming(Lms::new(features, utterable, setup.robot.naming_rate)),
                     ),
                     (
                         Intent { row: 0, arm: 0, act: Act::Idle },
