@@ -187,7 +187,7 @@ mod tests {
     #[test]
     fn finds_fields_and_elements() {
         assert_eq!(at(&[Step::Field("window")]), (8, 13));
-        assert_eq!(at(&[Step::Field("objects"), Step::Index(0), Step::Field("affords")]), (5, 44));
+        assert_eq!(at(&[Step::Field("objects"), Step::Index(0), Step::Field("affords")]), (5, 38));
         assert_eq!(at(&[Step::Field("objects"), Step::Index(1), Step::Field("affords")]), (6, 45));
         assert_eq!(at(&[Step::Field("objects"), Step::Index(1)]), (6, 9));
     }
