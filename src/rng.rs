@@ -1,11 +1,11 @@
 //! Deterministic random streams: every robot and caregiver draws from its own generator,
 //! derived from (seed, condition, repetition, role, index) and never from its place in a batch.
 
-use rand_pcg::Pcg64Mcg;
+use rand_pcg::Pcg32;
 use rand::SeedableRng;
 
 /// The generator every agent owns: small, fast, and serializable with its full state.
-pub type AgentRng = Pcg64Mcg;
+pub type AgentRng = Pcg32;
 
 /// Which kind of agent a stream belongs to, so that robot 0 and caregiver 0 never share one.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
