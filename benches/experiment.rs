@@ -1,1 +1,36 @@
-fn main() {}
+//! Throughput of the paper's words-and-actions experiment, in robot-iterations per second.
+//!
+//! `cargo bench --bench experiment`; the `world` group runs one world of N repetitions on one
+//! thread (per-core throughput), `run` the whole experiment on 1 and 2 threads.
+
+use divan::counter::ItemsCount;
+use divan::Bencher;
+use motorlex::experiment;
+use motorlex::scenario::{self, Setup};
+use std::path::Path;
+use std::sync::{Arc, LazyLock};
+
+static MOTOR: LazyLock<Arc<Setup>> =
+    LazyLock::new(|| Arc::new(scenario::load(Path::new("scenarios/paper_motor.ron")).expect("bundled scenario")));
+
+fn main() {
+    divan::main();
+}
+
+/// One world holding `reps` repetitions of paper_motor, run for its 300 iterations.
+#[divan::bench(args = [16, 128, 1024])]
+fn world(bencher: Bencher, reps: u32) {
+    let setup = &*MOTOR;
+    bencher
+        .counter(ItemsCount::new(u64::from(reps * setup.iterations)))
+        .bench(|| experiment::run_batch(setup, 0, 0..reps, &|_| ()));
+}
+
+/// `motorlex run scenarios/paper_motor.ron --reps 2000` without the files, on 1 and 2 threads.
+#[divan::bench(args = [1, 2], sample_count = 20)]
+fn run(bencher: Bencher, threads: usize) {
+    let setup = &*MOTOR;
+    bencher
+        .counter(ItemsCount::new(2000 * u64::from(setup.iterations)))
+        .bench(|| experiment::run(setup, 2000, threads, &|_| ()).expect("thread pool"));
+}

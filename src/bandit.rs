@@ -11,43 +11,24 @@ pub fn discounted_update(q: f32, reward: f32, h: f32) -> f32 {
     (h - 1.0) / h * q + reward
 }
 
-/// The largest value, in eight independent lanes so the comparisons do not wait on each other.
-fn max(values: &[f32]) -> Option<f32> {
-    let first = *values.first()?;
-    let mut lanes = [first; 8];
-    let chunks = values.chunks_exact(8);
-    let rest = chunks.remainder();
-    for chunk in chunks {
-        for (lane, &v) in lanes.iter_mut().zip(chunk) {
-            *lane = lane.max(v);
-        }
-    }
-    for (lane, &v) in lanes.iter_mut().zip(rest) {
-        *lane = lane.max(v);
-    }
-    lanes.into_iter().reduce(f32::max)
-}
-
 /// Index of the largest value, ties broken uniformly at random; `None` for an empty slice.
 ///
 /// Draws from `rng` only when there is a tie, so a tie-free choice consumes no randomness.
+#[inline]
 pub fn argmax_random_tie<R: Rng + ?Sized>(values: &[f32], rng: &mut R) -> Option<usize> {
-    // Two branch-light passes: the maximum, then its first index and how many share it.
-    let best = max(values)?;
-    let (mut first, mut ties) = (0, 0u32);
-    for (i, &v) in values.iter().enumerate() {
-        if v == best {
-            if ties == 0 {
-                first = i;
-            }
-            ties += 1;
-        }
+    let (mut best, mut best_value) = (0, *values.first()?);
+    let mut ties = 1u32;
+    for (i, &v) in values.iter().enumerate().skip(1) {
+        let better = v > best_value;
+        ties = if better { 1 } else { ties + u32::from(v == best_value) };
+        best = if better { i } else { best };
+        best_value = if better { v } else { best_value };
     }
-    if ties <= 1 {
-        return Some(first);
+    if ties == 1 {
+        return Some(best);
     }
     let pick = rng.random_range(0..ties) as usize;
-    values.iter().enumerate().filter(|&(_, &v)| v == best).nth(pick).map(|(i, _)| i)
+    values.iter().enumerate().filter(|&(_, &v)| v == best_value).nth(pick).map(|(i, _)| i)
 }
 
 /// Action values: one row per key, one column per arm, row-major with a fixed column capacity
@@ -116,6 +97,7 @@ impl QTable {
     ///
     /// # Panics
     /// If the table has no arm.
+    #[inline]
     pub fn choose<R: Rng + ?Sized>(&self, row: usize, epsilon: f32, rng: &mut R) -> usize {
         if epsilon > 0.0 && rng.random::<f32>() < epsilon {
             return rng.random_range(0..self.arms);

@@ -10,7 +10,8 @@ pub struct Lms {
     outputs: usize,
     /// Learning rate ε (unitless, > 0).
     rate: f32,
-    /// Weights, row-major: `weights[j * inputs + i]` links input i to output j.
+    /// Weights, input-major: `weights[i * outputs + j]` links input i to output j, so that
+    /// one input's contribution to every output is a contiguous run.
     weights: Vec<f32>,
 }
 
@@ -27,19 +28,34 @@ impl Lms {
 
     /// The predicted score ŷ_j of output `j` for features `x`.
     pub fn score(&self, x: &[f32], j: usize) -> f32 {
-        let w = &self.weights[j * self.inputs..(j + 1) * self.inputs];
-        w.iter().zip(x).map(|(w, x)| w * x).sum()
+        self.weights.iter().skip(j).step_by(self.outputs).zip(x).map(|(w, x)| w * x).sum()
     }
 
     /// One LMS step towards a target that is 1 on the outputs in `hot` and 0 elsewhere.
+    ///
+    /// Works on blocks of outputs so that the sums for different outputs proceed side by side.
     pub fn train_hot(&mut self, x: &[f32], hot: &[usize]) {
-        let x = &x[..self.inputs];
-        for (j, w) in self.weights.chunks_exact_mut(self.inputs).enumerate() {
-            let predicted: f32 = w.iter().zip(x).map(|(w, x)| w * x).sum();
-            let target = if hot.contains(&j) { 1.0 } else { 0.0 };
-            let step = self.rate * (target - predicted);
-            for (w, x) in w.iter_mut().zip(x) {
-                *w += step * x;
+        const BLOCK: usize = 16;
+        let (inputs, outputs) = (self.inputs, self.outputs);
+        let x = &x[..inputs];
+        for start in (0..outputs).step_by(BLOCK) {
+            let n = BLOCK.min(outputs - start);
+            let mut step = [0.0f32; BLOCK];
+            for (i, &xi) in x.iter().enumerate() {
+                let w = &self.weights[i * outputs + start..][..n];
+                for (s, w) in step.iter_mut().zip(w) {
+                    *s += w * xi;
+                }
+            }
+            for (k, s) in step[..n].iter_mut().enumerate() {
+                let target = if hot.contains(&(start + k)) { 1.0 } else { 0.0 };
+                *s = self.rate * (target - *s);
+            }
+            for (i, &xi) in x.iter().enumerate() {
+                let w = &mut self.weights[i * outputs + start..][..n];
+                for (w, s) in w.iter_mut().zip(&step) {
+                    *w += s * xi;
+                }
             }
         }
     }

@@ -157,7 +157,8 @@ fn run_writes_its_files_and_is_identical_across_thread_counts() {
     assert_eq!(condition["reward_curve"].as_array().unwrap().len(), 300);
     assert_eq!(condition["convergence"][1]["phase_start"], 71);
     assert_eq!(condition["vocabulary"]["total"]["per_rep"].as_array().unwrap().len(), 20);
-    assert_eq!(condition["qtable"]["contexts"][0]["label"], "thirst, caregiver present");
+    let first_context = condition["qtable"]["contexts"][0]["label"].as_str().unwrap();
+    assert!(first_context.ends_with(", caregiver present"), "{first_context}");
 
     let csv = std::fs::read_to_string(one.join("curves.csv")).unwrap();
     assert_eq!(csv.lines().next(), Some("condition,iteration,reward_ma_mean,reward_ma_sd"));

@@ -32,10 +32,13 @@ pub fn draw_needs(
             continue;
         }
         let active = draw_need(count, &mut rng.0) as u8;
-        motivation.active = Some(active);
-        for need in my_needs.iter() {
-            if let Ok((need, mut drive)) = needs.get_mut(need) {
-                drive.0 = if need.index == active { 1.0 } else { 0.0 };
+        let previous = motivation.active.replace(active);
+        // Only the need that stops and the need that starts change their drive.
+        for (index, level) in [(previous, 0.0), (Some(active), 1.0)] {
+            let entity = index.and_then(|i| my_needs.iter().nth(usize::from(i)));
+            if let Some(Ok((need, mut drive))) = entity.map(|e| needs.get_mut(e)) {
+                debug_assert_eq!(Some(need.index), index);
+                drive.0 = level;
             }
         }
     }
