@@ -3,15 +3,16 @@
 //! `cargo bench --bench experiment`; the `world` group runs one world of N repetitions on one
 //! thread (per-core throughput), `run` the whole experiment on 1 and 2 threads.
 
-use divan::counter::ItemsCount;
 use divan::Bencher;
+use divan::counter::ItemsCount;
 use motorlex::experiment;
 use motorlex::scenario::{self, Setup};
 use std::path::Path;
 use std::sync::{Arc, LazyLock};
 
-static MOTOR: LazyLock<Arc<Setup>> =
-    LazyLock::new(|| Arc::new(scenario::load(Path::new("scenarios/paper_motor.ron")).expect("bundled scenario")));
+static MOTOR: LazyLock<Arc<Setup>> = LazyLock::new(|| {
+    Arc::new(scenario::load(Path::new("scenarios/paper_motor.ron")).expect("bundled scenario"))
+});
 
 fn main() {
     divan::main();

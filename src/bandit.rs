@@ -20,7 +20,11 @@ pub fn argmax_random_tie<R: Rng + ?Sized>(values: &[f32], rng: &mut R) -> Option
     let mut ties = 1u32;
     for (i, &v) in values.iter().enumerate().skip(1) {
         let better = v > best_value;
-        ties = if better { 1 } else { ties + u32::from(v == best_value) };
+        ties = if better {
+            1
+        } else {
+            ties + u32::from(v == best_value)
+        };
         best = if better { i } else { best };
         best_value = if better { v } else { best_value };
     }
@@ -28,7 +32,12 @@ pub fn argmax_random_tie<R: Rng + ?Sized>(values: &[f32], rng: &mut R) -> Option
         return Some(best);
     }
     let pick = rng.random_range(0..ties) as usize;
-    values.iter().enumerate().filter(|&(_, &v)| v == best_value).nth(pick).map(|(i, _)| i)
+    values
+        .iter()
+        .enumerate()
+        .filter(|&(_, &v)| v == best_value)
+        .nth(pick)
+        .map(|(i, _)| i)
 }
 
 /// Action values: one row per key, one column per arm, row-major with a fixed column capacity
@@ -43,8 +52,15 @@ pub struct QTable {
 impl QTable {
     /// An empty table with `arms` arms and room for `capacity >= arms` arms per row.
     pub fn new(arms: usize, capacity: usize) -> Self {
-        assert!(arms <= capacity, "a Q-table holds at most its capacity of arms");
-        Self { arms, capacity, values: Vec::new() }
+        assert!(
+            arms <= capacity,
+            "a Q-table holds at most its capacity of arms"
+        );
+        Self {
+            arms,
+            capacity,
+            values: Vec::new(),
+        }
     }
 
     /// Number of rows (keys or contexts).
@@ -119,7 +135,11 @@ impl Context {
     /// Similarity between two contexts: the number of features on which they agree
     /// (present in both or absent in both), from 0 to `width`.
     pub fn similarity(self, other: Context) -> u32 {
-        let mask = if self.width >= 64 { u64::MAX } else { (1u64 << self.width) - 1 };
+        let mask = if self.width >= 64 {
+            u64::MAX
+        } else {
+            (1u64 << self.width) - 1
+        };
         u32::from(self.width) - ((self.bits ^ other.bits) & mask).count_ones()
     }
 }
@@ -134,7 +154,10 @@ pub struct ContextualBandit {
 impl ContextualBandit {
     /// A bandit with no context yet, `arms` arms and room for `capacity` arms.
     pub fn new(arms: usize, capacity: usize) -> Self {
-        Self { contexts: Vec::new(), table: QTable::new(arms, capacity) }
+        Self {
+            contexts: Vec::new(),
+            table: QTable::new(arms, capacity),
+        }
     }
 
     /// The known contexts, in the order they were met.
@@ -164,7 +187,9 @@ impl ContextualBandit {
         match source {
             Some(source) => {
                 let (arms, capacity) = (self.table.arms, self.table.capacity);
-                self.table.values.copy_within(source * capacity..source * capacity + arms, row * capacity);
+                self.table
+                    .values
+                    .copy_within(source * capacity..source * capacity + arms, row * capacity);
             }
             None => first(self.table.row_mut(row)),
         }
@@ -200,7 +225,7 @@ impl ContextualBandit {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::rng::{stream, Role};
+    use crate::rng::{Role, stream};
     use proptest::prelude::*;
 
     #[test]
@@ -241,27 +266,62 @@ mod tests {
     #[test]
     fn new_context_copies_the_most_similar() {
         let mut bandit = ContextualBandit::new(3, 5);
-        let a = Context { bits: 0b1001, width: 4 };
-        let b = Context { bits: 0b1010, width: 4 };
-        let near_a = Context { bits: 0b0001, width: 4 };
+        let a = Context {
+            bits: 0b1001,
+            width: 4,
+        };
+        let b = Context {
+            bits: 0b1010,
+            width: 4,
+        };
+        let near_a = Context {
+            bits: 0b0001,
+            width: 4,
+        };
         let row_a = bandit.row_for(a, |row| row.copy_from_slice(&[1.0, 2.0, 3.0]));
         bandit.update(row_a, 0, 1.0, 4.0);
         let row_b = bandit.row_for(b, |_| unreachable!("only the first context is filled"));
         assert_eq!(bandit.table().row(row_b), &[1.75, 2.0, 3.0]);
         bandit.set_value(row_b, 2, -5.0);
         let row_c = bandit.row_for(near_a, |_| unreachable!());
-        assert_eq!(bandit.table().row(row_c), &[1.75, 2.0, 3.0], "copied from a, not b");
-        assert_eq!(bandit.row_for(b, |_| unreachable!()), row_b, "known contexts are found");
+        assert_eq!(
+            bandit.table().row(row_c),
+            &[1.75, 2.0, 3.0],
+            "copied from a, not b"
+        );
+        assert_eq!(
+            bandit.row_for(b, |_| unreachable!()),
+            row_b,
+            "known contexts are found"
+        );
         assert_eq!(bandit.contexts().len(), 3);
     }
 
     #[test]
     fn similarity_ties_go_to_the_first_context() {
         let mut bandit = ContextualBandit::new(1, 1);
-        bandit.row_for(Context { bits: 0b01, width: 2 }, |row| row[0] = 7.0);
-        bandit.row_for(Context { bits: 0b10, width: 2 }, |_| ());
+        bandit.row_for(
+            Context {
+                bits: 0b01,
+                width: 2,
+            },
+            |row| row[0] = 7.0,
+        );
+        bandit.row_for(
+            Context {
+                bits: 0b10,
+                width: 2,
+            },
+            |_| (),
+        );
         bandit.set_value(1, 0, 9.0);
-        let row = bandit.row_for(Context { bits: 0b11, width: 2 }, |_| ());
+        let row = bandit.row_for(
+            Context {
+                bits: 0b11,
+                width: 2,
+            },
+            |_| (),
+        );
         assert_eq!(bandit.value(row, 0), 7.0);
     }
 

@@ -34,7 +34,11 @@ impl CaregiverMind {
         for _ in 0..words + Gesture::ALL.len() * objects {
             table.push_row();
         }
-        let mut mind = Self { words, objects, table };
+        let mut mind = Self {
+            words,
+            objects,
+            table,
+        };
         for g in Gesture::ALL {
             for o in 0..objects {
                 let row = mind.row(Stimulus::Saw(g, o as u8));
@@ -58,7 +62,8 @@ impl CaregiverMind {
 
     /// Learns from the robot's feedback on `object` given for `stimulus` (Q <- (h-1)/h Q + R).
     pub fn learn(&mut self, stimulus: Stimulus, object: u8, reward: f32, h: f32) {
-        self.table.update(self.row(stimulus), usize::from(object), reward, h);
+        self.table
+            .update(self.row(stimulus), usize::from(object), reward, h);
     }
 
     /// The caregiver's values for `stimulus`, one per object.
@@ -88,7 +93,10 @@ pub struct PresenceSchedule {
 impl PresenceSchedule {
     /// A caregiver who never leaves.
     pub fn always() -> Self {
-        Self { initially_present: true, changes: Vec::new() }
+        Self {
+            initially_present: true,
+            changes: Vec::new(),
+        }
     }
 
     /// Whether the caregiver is present at `iteration` (1-based).
@@ -104,7 +112,12 @@ impl PresenceSchedule {
     /// every change.
     pub fn phases(&self, iterations: u32) -> Vec<(u32, u32)> {
         let mut starts: Vec<u32> = std::iter::once(1)
-            .chain(self.changes.iter().map(|c| c.at).filter(|&at| at > 1 && at <= iterations))
+            .chain(
+                self.changes
+                    .iter()
+                    .map(|c| c.at)
+                    .filter(|&at| at > 1 && at <= iterations),
+            )
             .collect();
         starts.dedup();
         starts
@@ -142,7 +155,7 @@ impl Phrasebook {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::rng::{stream, Role};
+    use crate::rng::{Role, stream};
 
     #[test]
     fn gestures_lead_to_their_referent_and_words_start_blank() {
@@ -172,8 +185,14 @@ mod tests {
         let schedule = PresenceSchedule {
             initially_present: true,
             changes: vec![
-                PresenceChange { at: 71, present: false },
-                PresenceChange { at: 200, present: true },
+                PresenceChange {
+                    at: 71,
+                    present: false,
+                },
+                PresenceChange {
+                    at: 200,
+                    present: true,
+                },
             ],
         };
         assert!(schedule.present_at(70));

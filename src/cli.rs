@@ -59,11 +59,21 @@ fn describe(setup: &Setup) -> String {
         setup.caregivers,
         setup.needs.join(", "),
         setup.proto_words.len(),
-        setup.objects.iter().map(|o| setup.dictionary.text(o.name)).collect::<Vec<_>>().join(", "),
+        setup
+            .objects
+            .iter()
+            .map(|o| setup.dictionary.text(o.name))
+            .collect::<Vec<_>>()
+            .join(", "),
     );
     for c in &setup.conditions {
         let gestures: Vec<&str> = c.gestures.iter().map(|g| g.verb()).collect();
-        let phases: Vec<String> = c.presence.phases(setup.iterations).iter().map(|(a, b)| format!("{a}..{b}")).collect();
+        let phases: Vec<String> = c
+            .presence
+            .phases(setup.iterations)
+            .iter()
+            .map(|(a, b)| format!("{a}..{b}"))
+            .collect();
         out += &format!(
             "  condition {}: gestures [{}], phases {}\n",
             c.name,
@@ -71,7 +81,10 @@ fn describe(setup: &Setup) -> String {
             phases.join(", ")
         );
     }
-    let total = u64::from(setup.reps) * u64::from(setup.iterations) * u64::from(setup.robots) * setup.conditions.len() as u64;
+    let total = u64::from(setup.reps)
+        * u64::from(setup.iterations)
+        * u64::from(setup.robots)
+        * setup.conditions.len() as u64;
     out += &format!("  {total} robot-iterations in all\n");
     out
 }
@@ -84,7 +97,13 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
             print!("{}", describe(&setup));
             Ok(())
         }
-        Command::Run { scenario, reps, seed, out, threads } => {
+        Command::Run {
+            scenario,
+            reps,
+            seed,
+            out,
+            threads,
+        } => {
             if reps == Some(0) {
                 return Err(Error::Usage("--reps must be at least 1".into()));
             }
@@ -100,10 +119,15 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
             }
             let dir = out.unwrap_or_else(|| PathBuf::from("runs").join(&setup.name));
             let setup = Arc::new(setup);
-            let total = u64::from(setup.reps) * u64::from(setup.iterations) * u64::from(setup.robots) * setup.conditions.len() as u64;
+            let total = u64::from(setup.reps)
+                * u64::from(setup.iterations)
+                * u64::from(setup.robots)
+                * setup.conditions.len() as u64;
             let bar = if std::io::stderr().is_terminal() && total >= 1_000_000 {
                 let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
-                if let Ok(style) = ProgressStyle::with_template("{bar:40} {percent}% {human_pos}/{human_len} robot-iterations, {per_sec}, {eta} left") {
+                if let Ok(style) = ProgressStyle::with_template(
+                    "{bar:40} {percent}% {human_pos}/{human_len} robot-iterations, {per_sec}, {eta} left",
+                ) {
                     bar.set_style(style);
                 }
                 bar
@@ -111,8 +135,14 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
                 ProgressBar::hidden()
             };
             let started = Instant::now();
-            let results = experiment::run(&setup, setup.reps, threads.unwrap_or(0), &|n| bar.inc(n))
-                .map_err(|e| Error::Usage(format!("cannot start {} threads: {e}", threads.unwrap_or(0))))?;
+            let results =
+                experiment::run(&setup, setup.reps, threads.unwrap_or(0), &|n| bar.inc(n))
+                    .map_err(|e| {
+                        Error::Usage(format!(
+                            "cannot start {} threads: {e}",
+                            threads.unwrap_or(0)
+                        ))
+                    })?;
             let elapsed = started.elapsed();
             bar.finish_and_clear();
             let (summary, curves) = summarize(&setup, setup.reps, &results);

@@ -42,7 +42,12 @@ pub struct RobotResult {
 }
 
 /// Runs repetitions `reps` of condition `condition` in one world; returns its robots' results.
-pub fn run_batch(setup: &Arc<Setup>, condition: usize, reps: std::ops::Range<u32>, tick: &(dyn Fn(u64) + Sync)) -> Vec<RobotResult> {
+pub fn run_batch(
+    setup: &Arc<Setup>,
+    condition: usize,
+    reps: std::ops::Range<u32>,
+    tick: &(dyn Fn(u64) + Sync),
+) -> Vec<RobotResult> {
     let mut world = world::new_world(setup.clone(), condition);
     let mut robots = 0u64;
     for rep in reps {
@@ -62,7 +67,13 @@ pub fn collect(setup: &Setup, world: &mut World) -> Vec<RobotResult> {
         .query::<(&RobotId, &History, &Lexicon, &Memory, &Repertoire)>()
         .iter(world)
         .map(|(id, history, lexicon, memory, repertoire)| {
-            let count = |f: fn(WordKind) -> bool| lexicon.0.iter().filter(|&w| f(setup.dictionary.kind(w))).count() as u32;
+            let count = |f: fn(WordKind) -> bool| {
+                lexicon
+                    .0
+                    .iter()
+                    .filter(|&w| f(setup.dictionary.kind(w)))
+                    .count() as u32
+            };
             let table = memory.0.table();
             RobotResult {
                 id: *id,
@@ -71,7 +82,13 @@ pub fn collect(setup: &Setup, world: &mut World) -> Vec<RobotResult> {
                 verbs: count(|k| matches!(k, WordKind::Verb(_))),
                 table: QTableDump {
                     arms: repertoire.0.clone(),
-                    rows: memory.0.contexts().iter().enumerate().map(|(i, &c)| (c, table.row(i).to_vec())).collect(),
+                    rows: memory
+                        .0
+                        .contexts()
+                        .iter()
+                        .enumerate()
+                        .map(|(i, &c)| (c, table.row(i).to_vec()))
+                        .collect(),
                 },
             }
         })
@@ -83,15 +100,28 @@ pub fn collect(setup: &Setup, world: &mut World) -> Vec<RobotResult> {
 /// Runs `reps` repetitions of every condition on `threads` threads (0: all cores); `tick` is
 /// told how many robot-iterations each finished world step made. One result list per
 /// condition, each in (rep, index) order.
-pub fn run(setup: &Arc<Setup>, reps: u32, threads: usize, tick: &(dyn Fn(u64) + Sync)) -> Result<Vec<Vec<RobotResult>>, rayon::ThreadPoolBuildError> {
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+pub fn run(
+    setup: &Arc<Setup>,
+    reps: u32,
+    threads: usize,
+    tick: &(dyn Fn(u64) + Sync),
+) -> Result<Vec<Vec<RobotResult>>, rayon::ThreadPoolBuildError> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()?;
     let workers = pool.current_num_threads() as u32;
     let batch = reps.div_ceil(workers * 2).clamp(1, MAX_BATCH);
     let jobs: Vec<(usize, std::ops::Range<u32>)> = (0..setup.conditions.len())
-        .flat_map(|c| (0..reps).step_by(batch as usize).map(move |start| (c, start..(start + batch).min(reps))))
+        .flat_map(|c| {
+            (0..reps)
+                .step_by(batch as usize)
+                .map(move |start| (c, start..(start + batch).min(reps)))
+        })
         .collect();
     let batches: Vec<(usize, Vec<RobotResult>)> = pool.install(|| {
-        jobs.into_par_iter().map(|(c, range)| (c, run_batch(setup, c, range, tick))).collect()
+        jobs.into_par_iter()
+            .map(|(c, range)| (c, run_batch(setup, c, range, tick)))
+            .collect()
     });
     let mut per_condition = vec![Vec::new(); setup.conditions.len()];
     for (c, results) in batches {

@@ -69,7 +69,10 @@ pub struct Dictionary {
 impl Dictionary {
     /// An empty dictionary.
     pub fn new() -> Self {
-        Self { words: Vec::new(), kinds: Vec::new() }
+        Self {
+            words: Vec::new(),
+            kinds: Vec::new(),
+        }
     }
 
     /// Interns `word` as `kind`; a word already present keeps its first kind and id.
@@ -84,7 +87,10 @@ impl Dictionary {
 
     /// The id of `word`, if interned.
     pub fn id(&self, word: &str) -> Option<WordId> {
-        self.words.iter().position(|w| w == word).map(|i| i as WordId)
+        self.words
+            .iter()
+            .position(|w| w == word)
+            .map(|i| i as WordId)
     }
 
     /// The text of word `id`.
@@ -123,7 +129,9 @@ pub struct WordSet {
 impl WordSet {
     /// An empty set with room for `words` words.
     pub fn with_words(words: usize) -> Self {
-        Self { bits: vec![0; words.div_ceil(64)] }
+        Self {
+            bits: vec![0; words.div_ceil(64)],
+        }
     }
 
     /// Adds `id`; returns whether it was new.
@@ -139,13 +147,17 @@ impl WordSet {
 
     /// Whether `id` is in the set.
     pub fn contains(&self, id: WordId) -> bool {
-        self.bits.get(usize::from(id) / 64).is_some_and(|b| b & (1u64 << (id % 64)) != 0)
+        self.bits
+            .get(usize::from(id) / 64)
+            .is_some_and(|b| b & (1u64 << (id % 64)) != 0)
     }
 
     /// The words in the set, in id order.
     pub fn iter(&self) -> impl Iterator<Item = WordId> + '_ {
         self.bits.iter().enumerate().flat_map(|(i, &b)| {
-            (0..64u16).filter(move |k| b & (1u64 << k) != 0).map(move |k| (i * 64) as u16 + k)
+            (0..64u16)
+                .filter(move |k| b & (1u64 << k) != 0)
+                .map(move |k| (i * 64) as u16 + k)
         })
     }
 }

@@ -18,7 +18,12 @@ pub struct Lms {
 impl Lms {
     /// A network with all weights zero.
     pub fn new(inputs: usize, outputs: usize, rate: f32) -> Self {
-        Self { inputs, outputs, rate, weights: vec![0.0; inputs * outputs] }
+        Self {
+            inputs,
+            outputs,
+            rate,
+            weights: vec![0.0; inputs * outputs],
+        }
     }
 
     /// Number of outputs.
@@ -28,7 +33,13 @@ impl Lms {
 
     /// The predicted score ŷ_j of output `j` for features `x`.
     pub fn score(&self, x: &[f32], j: usize) -> f32 {
-        self.weights.iter().skip(j).step_by(self.outputs).zip(x).map(|(w, x)| w * x).sum()
+        self.weights
+            .iter()
+            .skip(j)
+            .step_by(self.outputs)
+            .zip(x)
+            .map(|(w, x)| w * x)
+            .sum()
     }
 
     /// One LMS step towards a target that is 1 on the outputs in `hot` and 0 elsewhere.
@@ -67,11 +78,13 @@ impl Lms {
 
     /// The output with the highest score for `x` (first on ties), `None` without outputs.
     pub fn best(&self, x: &[f32]) -> Option<usize> {
-        (0..self.outputs).map(|j| (j, self.score(x, j))).fold(None, |best, (j, s)| match best {
-            Some((_, b)) if b >= s => best,
-            _ => Some((j, s)),
-        })
-        .map(|(j, _)| j)
+        (0..self.outputs)
+            .map(|j| (j, self.score(x, j)))
+            .fold(None, |best, (j, s)| match best {
+                Some((_, b)) if b >= s => best,
+                _ => Some((j, s)),
+            })
+            .map(|(j, _)| j)
     }
 }
 
@@ -96,7 +109,11 @@ mod tests {
         }
         for (x, y) in &samples {
             assert_eq!(net.best(x), Some(*y));
-            assert!((net.score(x, *y) - 1.0).abs() < 0.25, "score {}", net.score(x, *y));
+            assert!(
+                (net.score(x, *y) - 1.0).abs() < 0.25,
+                "score {}",
+                net.score(x, *y)
+            );
         }
     }
 

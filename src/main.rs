@@ -2,7 +2,7 @@
 //! (0 ok, 2 bad input, 1 internal failure).
 
 use clap::Parser;
-use motorlex::cli::{execute, Cli};
+use motorlex::cli::{Cli, execute};
 use std::process::ExitCode;
 
 fn main() -> ExitCode {

@@ -11,7 +11,7 @@ pub fn draw_need<R: Rng + ?Sized>(needs: usize, rng: &mut R) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::rng::{stream, Role};
+    use crate::rng::{Role, stream};
 
     #[test]
     fn needs_are_drawn_uniformly() {
@@ -20,6 +20,9 @@ mod tests {
         for _ in 0..30_000 {
             counts[draw_need(3, &mut rng)] += 1;
         }
-        assert!(counts.iter().all(|c| (9_400..10_600).contains(c)), "{counts:?}");
+        assert!(
+            counts.iter().all(|c| (9_400..10_600).contains(c)),
+            "{counts:?}"
+        );
     }
 }

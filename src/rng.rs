@@ -1,8 +1,8 @@
 //! Deterministic random streams: every robot and caregiver draws from its own generator,
 //! derived from (seed, condition, repetition, role, index) and never from its place in a batch.
 
-use rand_pcg::Pcg32;
 use rand::SeedableRng;
+use rand_pcg::Pcg32;
 
 /// The generator every agent owns: small, fast, and serializable with its full state.
 pub type AgentRng = Pcg32;

@@ -31,10 +31,25 @@ pub enum Act {
 /// The context bits of a robot's situation: the active need (one-hot over `needs` bits), the
 /// caregiver's presence (one bit), and which of `objects` objects are within reach (one bit
 /// each). Similar situations share more bits (see [`Context::similarity`]).
-pub fn context_of(need: u8, caregiver_present: bool, within_reach: u64, needs: usize, objects: usize) -> Context {
-    let reach_mask = if objects >= 64 { u64::MAX } else { (1u64 << objects) - 1 };
-    let bits = (1u64 << need) | (u64::from(caregiver_present) << needs) | ((within_reach & reach_mask) << (needs + 1));
-    Context { bits, width: (needs + 1 + objects) as u8 }
+pub fn context_of(
+    need: u8,
+    caregiver_present: bool,
+    within_reach: u64,
+    needs: usize,
+    objects: usize,
+) -> Context {
+    let reach_mask = if objects >= 64 {
+        u64::MAX
+    } else {
+        (1u64 << objects) - 1
+    };
+    let bits = (1u64 << need)
+        | (u64::from(caregiver_present) << needs)
+        | ((within_reach & reach_mask) << (needs + 1));
+    Context {
+        bits,
+        width: (needs + 1 + objects) as u8,
+    }
 }
 
 /// The object a gesture is aimed at: the one whose features the affordance perceptron scores
@@ -85,7 +100,14 @@ pub fn acquire(
 /// The name a robot heard after obtaining the object it wanted inherits the credit of the arm
 /// that obtained it: Q(name) <- (h-1)/h max(Q(name), Q(arm)) + R. The robot adopts the
 /// caregiver's word for what it just asked.
-pub fn credit_name(memory: &mut ContextualBandit, row: usize, arm: usize, name: usize, reward: f32, h: f32) {
+pub fn credit_name(
+    memory: &mut ContextualBandit,
+    row: usize,
+    arm: usize,
+    name: usize,
+    reward: f32,
+    h: f32,
+) {
     if arm == name {
         return;
     }
@@ -97,14 +119,14 @@ pub fn credit_name(memory: &mut ContextualBandit, row: usize, arm: usize, name: 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::rng::{stream, Role};
+    use crate::rng::{Role, stream};
 
     #[test]
     fn context_bits_separate_need_presence_and_reach() {
         let present = context_of(1, true, 0b11, 3, 2);
         let absent = context_of(1, false, 0b11, 3, 2);
         let other_need = context_of(0, false, 0b11, 3, 2);
-        assert_eq!(present.bits, 0b11_1_010);
+        assert_eq!(present.bits, 0b111_010);
         assert_eq!(present.width, 6);
         assert!(absent.similarity(present) > absent.similarity(other_need));
     }
@@ -118,11 +140,19 @@ mod tests {
         }
         let mut rng = stream(1, 0, 0, Role::Robot, 0);
         for _ in 0..10 {
-            assert_eq!(aim(&net, 0, objects.iter().map(|o| &o[..]), &mut rng), Some(1));
+            assert_eq!(
+                aim(&net, 0, objects.iter().map(|o| &o[..]), &mut rng),
+                Some(1)
+            );
         }
         let fresh = Lms::new(2, 2, 0.5);
-        let picks: Vec<_> = (0..40).map(|_| aim(&fresh, 0, objects.iter().map(|o| &o[..]), &mut rng).unwrap()).collect();
-        assert!(picks.contains(&0) && picks.contains(&1), "untrained: random among ties");
+        let picks: Vec<_> = (0..40)
+            .map(|_| aim(&fresh, 0, objects.iter().map(|o| &o[..]), &mut rng).unwrap())
+            .collect();
+        assert!(
+            picks.contains(&0) && picks.contains(&1),
+            "untrained: random among ties"
+        );
     }
 
     #[test]
@@ -130,9 +160,18 @@ mod tests {
         let mut memory = ContextualBandit::new(1, 3);
         memory.row_for(Context { bits: 1, width: 1 }, |r| r[0] = 0.5);
         let (mut lexicon, mut arms) = (WordSet::with_words(8), vec![Arm::Word(0)]);
-        assert_eq!(acquire(5, true, &mut lexicon, &mut arms, &mut memory, 0.0), Some(1));
-        assert_eq!(acquire(5, true, &mut lexicon, &mut arms, &mut memory, 0.0), Some(1));
-        assert_eq!(acquire(6, false, &mut lexicon, &mut arms, &mut memory, 0.0), None);
+        assert_eq!(
+            acquire(5, true, &mut lexicon, &mut arms, &mut memory, 0.0),
+            Some(1)
+        );
+        assert_eq!(
+            acquire(5, true, &mut lexicon, &mut arms, &mut memory, 0.0),
+            Some(1)
+        );
+        assert_eq!(
+            acquire(6, false, &mut lexicon, &mut arms, &mut memory, 0.0),
+            None
+        );
         assert_eq!((arms.len(), memory.table().arms()), (2, 2));
         assert!(lexicon.contains(6));
     }
@@ -140,7 +179,9 @@ mod tests {
     #[test]
     fn a_credited_name_overtakes_the_word_that_worked() {
         let mut memory = ContextualBandit::new(2, 2);
-        let row = memory.row_for(Context { bits: 1, width: 1 }, |r| r.copy_from_slice(&[0.6, 0.0]));
+        let row = memory.row_for(Context { bits: 1, width: 1 }, |r| {
+            r.copy_from_slice(&[0.6, 0.0])
+        });
         memory.update(row, 0, 1.0, 4.0);
         credit_name(&mut memory, row, 0, 1, 1.0, 4.0);
         assert!(memory.value(row, 1) > memory.value(row, 0));

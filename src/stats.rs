@@ -33,7 +33,10 @@ pub fn convergence(curve: &[f64], start: usize, end: usize) -> Option<usize> {
         .enumerate()
         .fold(0, |low, (i, &v)| if v < phase[low] { i } else { low });
     let threshold = 0.9 * last;
-    phase[low..].iter().position(|&v| v >= threshold).map(|i| start + low + i)
+    phase[low..]
+        .iter()
+        .position(|&v| v >= threshold)
+        .map(|i| start + low + i)
 }
 
 /// Mean and sample standard deviation (n - 1 in the denominator; 0 for fewer than two values).
@@ -71,14 +74,21 @@ pub fn welch(a: &[f64], b: &[f64]) -> Option<Welch> {
     let se2 = va + vb;
     if se2 == 0.0 {
         let p = if ma == mb { 1.0 } else { 0.0 };
-        return Some(Welch { t: None, df: None, p });
+        return Some(Welch {
+            t: None,
+            df: None,
+            p,
+        });
     }
     let t = (ma - mb) / se2.sqrt();
-    let df = se2 * se2
-        / (va * va / (a.len() as f64 - 1.0) + vb * vb / (b.len() as f64 - 1.0));
+    let df = se2 * se2 / (va * va / (a.len() as f64 - 1.0) + vb * vb / (b.len() as f64 - 1.0));
     let dist = StudentsT::new(0.0, 1.0, df).ok()?;
     let p = (2.0 * dist.sf(t.abs())).min(1.0);
-    Some(Welch { t: Some(t), df: Some(df), p })
+    Some(Welch {
+        t: Some(t),
+        df: Some(df),
+        p,
+    })
 }
 
 #[cfg(test)]
@@ -102,7 +112,11 @@ mod tests {
         assert_eq!(convergence(&curve, 1, 8), Some(6));
         assert_eq!(convergence(&curve, 4, 8), Some(6));
         assert_eq!(convergence(&curve, 4, 5), Some(5));
-        assert_eq!(convergence(&[-1.0, -0.5], 1, 2), None, "a negative end never converges");
+        assert_eq!(
+            convergence(&[-1.0, -0.5], 1, 2),
+            None,
+            "a negative end never converges"
+        );
         assert_eq!(convergence(&curve, 5, 20), None, "a phase past the curve");
     }
 

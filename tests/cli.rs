@@ -5,7 +5,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn motorlex(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_motorlex")).args(args).output().expect("the binary runs")
+    Command::new(env!("CARGO_BIN_EXE_motorlex"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
 }
 
 fn text(bytes: &[u8]) -> String {
@@ -24,12 +27,23 @@ fn variant(dir: &Path, name: &str, from: &str, to: &str) -> PathBuf {
 /// Runs `run` on a broken scenario; asserts the failure is clean and points at `line:col`.
 fn assert_rejected(scenario: &Path, line_col: &str, words: &str) {
     let out_dir = scenario.with_extension("out");
-    let out = motorlex(&["run", scenario.to_str().unwrap(), "--out", out_dir.to_str().unwrap()]);
+    let out = motorlex(&[
+        "run",
+        scenario.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
     let stderr = text(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{stderr}");
     let expected = format!("{}:{line_col}: ", scenario.display());
-    assert!(stderr.starts_with(&expected), "expected {expected:?}, got {stderr:?}");
-    assert!(stderr.contains(words), "{stderr:?} should mention {words:?}");
+    assert!(
+        stderr.starts_with(&expected),
+        "expected {expected:?}, got {stderr:?}"
+    );
+    assert!(
+        stderr.contains(words),
+        "{stderr:?} should mention {words:?}"
+    );
     assert!(!stderr.contains("panicked"), "{stderr}");
     assert!(!out_dir.exists(), "no output folder for bad input");
     let check = motorlex(&["check", scenario.to_str().unwrap()]);
@@ -40,14 +54,24 @@ fn assert_rejected(scenario: &Path, line_col: &str, words: &str) {
 #[test]
 fn syntax_error() {
     let dir = tempfile::tempdir().unwrap();
-    let path = variant(dir.path(), "syntax.ron", "    window: 50,\n", "    window: 50\n");
+    let path = variant(
+        dir.path(),
+        "syntax.ron",
+        "    window: 50,\n",
+        "    window: 50\n",
+    );
     assert_rejected(&path, "10:5", "Expected comma");
 }
 
 #[test]
 fn unknown_field() {
     let dir = tempfile::tempdir().unwrap();
-    let path = variant(dir.path(), "unknown.ron", "(name: \"cup\",    affords", "(name: \"cup\", colour: 3, affords");
+    let path = variant(
+        dir.path(),
+        "unknown.ron",
+        "(name: \"cup\",    affords",
+        "(name: \"cup\", colour: 3, affords",
+    );
     assert_rejected(&path, "14:29", "`colour`");
 }
 
@@ -61,7 +85,12 @@ fn missing_required_field() {
 #[test]
 fn object_affording_an_unknown_need() {
     let dir = tempfile::tempdir().unwrap();
-    let path = variant(dir.path(), "need.ron", "affords: \"hunger\",  features: [0.90", "affords: \"sleep\", features: [0.90");
+    let path = variant(
+        dir.path(),
+        "need.ron",
+        "affords: \"hunger\",  features: [0.90",
+        "affords: \"sleep\", features: [0.90",
+    );
     assert_rejected(&path, "16:41", "\"sleep\", which is not a need");
 }
 
@@ -78,7 +107,11 @@ fn zero_and_negative_reps() {
 fn window_larger_than_the_run() {
     let dir = tempfile::tempdir().unwrap();
     let path = variant(dir.path(), "window.ron", "window: 50", "window: 500");
-    assert_rejected(&path, "9:13", "window must be between 1 and iterations (300)");
+    assert_rejected(
+        &path,
+        "9:13",
+        "window must be between 1 and iterations (300)",
+    );
 }
 
 #[test]
@@ -94,18 +127,29 @@ fn empty_vocabulary() {
 #[test]
 fn file_that_does_not_exist() {
     let dir = tempfile::tempdir().unwrap();
-    assert_rejected(&dir.path().join("nothing.ron"), "1:1", "cannot read the scenario");
+    assert_rejected(
+        &dir.path().join("nothing.ron"),
+        "1:1",
+        "cannot read the scenario",
+    );
 }
 
 #[test]
 fn several_problems_are_all_reported() {
     let dir = tempfile::tempdir().unwrap();
     let path = variant(dir.path(), "two.ron", "window: 50", "window: 0");
-    let src = std::fs::read_to_string(&path).unwrap().replace("reach_radius: 0.6", "reach_radius: -1.0");
+    let src = std::fs::read_to_string(&path)
+        .unwrap()
+        .replace("reach_radius: 0.6", "reach_radius: -1.0");
     std::fs::write(&path, src).unwrap();
     let out = motorlex(&["check", path.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
-    assert_eq!(text(&out.stderr).lines().count(), 2, "{}", text(&out.stderr));
+    assert_eq!(
+        text(&out.stderr).lines().count(),
+        2,
+        "{}",
+        text(&out.stderr)
+    );
 }
 
 #[test]
@@ -119,7 +163,12 @@ fn bad_flags() {
         &["fly"],
     ] {
         let out = motorlex(args);
-        assert_eq!(out.status.code(), Some(2), "{args:?}: {}", text(&out.stderr));
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "{args:?}: {}",
+            text(&out.stderr)
+        );
         assert!(!text(&out.stderr).contains("panicked"));
     }
 }
@@ -129,8 +178,16 @@ fn check_describes_the_run() {
     let out = motorlex(&["check", "scenarios/paper_vocabulary.ron"]);
     assert_eq!(out.status.code(), Some(0));
     let stdout = text(&out.stdout);
-    assert!(stdout.contains("condition words_only: gestures [], phases 1..300"), "{stdout}");
-    assert!(stdout.contains("condition words_and_actions: gestures [point, hold, give, take], phases 1..70, 71..300"), "{stdout}");
+    assert!(
+        stdout.contains("condition words_only: gestures [], phases 1..300"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains(
+            "condition words_and_actions: gestures [point, hold, give, take], phases 1..70, 71..300"
+        ),
+        "{stdout}"
+    );
     assert!(stdout.contains("12000 robot-iterations in all"), "{stdout}");
 }
 
@@ -139,31 +196,70 @@ fn run_writes_its_files_and_is_identical_across_thread_counts() {
     let dir = tempfile::tempdir().unwrap();
     let (one, two) = (dir.path().join("one"), dir.path().join("two"));
     for (threads, out) in [("1", &one), ("2", &two)] {
-        let run = motorlex(&["run", "scenarios/paper_motor.ron", "--threads", threads, "--out", out.to_str().unwrap()]);
+        let run = motorlex(&[
+            "run",
+            "scenarios/paper_motor.ron",
+            "--threads",
+            threads,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
         assert_eq!(run.status.code(), Some(0), "{}", text(&run.stderr));
         let stdout = text(&run.stdout);
         assert!(stdout.contains("phase 71..300: converges at"), "{stdout}");
-        assert!(stdout.contains("thirst, caregiver absent"), "the Q-table is printed: {stdout}");
+        assert!(
+            stdout.contains("thirst, caregiver absent"),
+            "the Q-table is printed: {stdout}"
+        );
     }
     let a = std::fs::read(one.join("summary.json")).unwrap();
-    assert_eq!(a, std::fs::read(two.join("summary.json")).unwrap(), "summary.json differs by thread count");
-    assert_eq!(std::fs::read(one.join("curves.csv")).unwrap(), std::fs::read(two.join("curves.csv")).unwrap());
+    assert_eq!(
+        a,
+        std::fs::read(two.join("summary.json")).unwrap(),
+        "summary.json differs by thread count"
+    );
+    assert_eq!(
+        std::fs::read(one.join("curves.csv")).unwrap(),
+        std::fs::read(two.join("curves.csv")).unwrap()
+    );
 
     let summary: serde_json::Value = serde_json::from_slice(&a).unwrap();
     assert_eq!(summary["schema"], 1);
     assert_eq!(summary["scenario"], "paper_motor");
-    assert_eq!((summary["seed"].as_u64(), summary["reps"].as_u64()), (Some(1), Some(20)));
+    assert_eq!(
+        (summary["seed"].as_u64(), summary["reps"].as_u64()),
+        (Some(1), Some(20))
+    );
     let condition = &summary["conditions"][0];
     assert_eq!(condition["reward_curve"].as_array().unwrap().len(), 300);
     assert_eq!(condition["convergence"][1]["phase_start"], 71);
-    assert_eq!(condition["vocabulary"]["total"]["per_rep"].as_array().unwrap().len(), 20);
-    let first_context = condition["qtable"]["contexts"][0]["label"].as_str().unwrap();
-    assert!(first_context.ends_with(", caregiver present"), "{first_context}");
+    assert_eq!(
+        condition["vocabulary"]["total"]["per_rep"]
+            .as_array()
+            .unwrap()
+            .len(),
+        20
+    );
+    let first_context = condition["qtable"]["contexts"][0]["label"]
+        .as_str()
+        .unwrap();
+    assert!(
+        first_context.ends_with(", caregiver present"),
+        "{first_context}"
+    );
 
     let csv = std::fs::read_to_string(one.join("curves.csv")).unwrap();
-    assert_eq!(csv.lines().next(), Some("condition,iteration,reward_ma_mean,reward_ma_sd"));
+    assert_eq!(
+        csv.lines().next(),
+        Some("condition,iteration,reward_ma_mean,reward_ma_sd")
+    );
     assert_eq!(csv.lines().count(), 301);
-    assert!(csv.lines().nth(300).unwrap().starts_with("words_and_actions,300,"));
+    assert!(
+        csv.lines()
+            .nth(300)
+            .unwrap()
+            .starts_with("words_and_actions,300,")
+    );
     let svg = std::fs::read_to_string(one.join("reward.svg")).unwrap();
     assert!(svg.starts_with("<svg") && svg.contains("words_and_actions"));
     assert!(!one.join(".summary.json.tmp").exists());
@@ -173,8 +269,21 @@ fn run_writes_its_files_and_is_identical_across_thread_counts() {
 fn flags_override_the_file() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("o");
-    let run = motorlex(&["run", "scenarios/paper_control.ron", "--reps", "3", "--seed", "9", "--out", out.to_str().unwrap()]);
+    let run = motorlex(&[
+        "run",
+        "scenarios/paper_control.ron",
+        "--reps",
+        "3",
+        "--seed",
+        "9",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert_eq!(run.status.code(), Some(0), "{}", text(&run.stderr));
-    let summary: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
-    assert_eq!((summary["seed"].as_u64(), summary["reps"].as_u64()), (Some(9), Some(3)));
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(
+        (summary["seed"].as_u64(), summary["reps"].as_u64()),
+        (Some(9), Some(3))
+    );
 }

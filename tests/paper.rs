@@ -2,7 +2,7 @@
 //! ranges of the foundation (seed 1, 20 reps).
 
 use motorlex::experiment;
-use motorlex::report::{summarize, ConditionSummary, Summary};
+use motorlex::report::{ConditionSummary, Summary, summarize};
 use motorlex::scenario;
 use std::path::Path;
 use std::sync::Arc;
@@ -14,7 +14,11 @@ fn run(file: &str) -> Summary {
 }
 
 fn condition<'a>(summary: &'a Summary, name: &str) -> &'a ConditionSummary {
-    summary.conditions.iter().find(|c| c.name == name).expect("condition present")
+    summary
+        .conditions
+        .iter()
+        .find(|c| c.name == name)
+        .expect("condition present")
 }
 
 /// The best entry of a Q-table row: (arm, value).
@@ -29,13 +33,24 @@ fn control_converges_like_fig_5a_and_names_win_table_1() {
     let words = condition(&summary, "words_only");
     assert_eq!(words.reward_curve.len(), 300);
     let at = words.convergence[0].iteration.expect("converges");
-    assert!((50.0..=75.0).contains(&at), "convergence at {at} (paper: 62)");
+    assert!(
+        (50.0..=75.0).contains(&at),
+        "convergence at {at} (paper: 62)"
+    );
     let objects = ["cup", "milk", "apple", "orange", "car", "bear"];
     assert_eq!(words.qtable.contexts.len(), 3, "one context per need");
     for row in &words.qtable.contexts {
         let (arm, q) = best(&row.values.0);
-        assert!(objects.contains(&arm), "{}: best entry {arm} is not an object name", row.label);
-        assert!((q - 4.0).abs() < 0.1, "{}: {arm} has Q {q}, not near h = 4", row.label);
+        assert!(
+            objects.contains(&arm),
+            "{}: best entry {arm} is not an object name",
+            row.label
+        );
+        assert!(
+            (q - 4.0).abs() < 0.1,
+            "{}: {arm} has Q {q}, not near h = 4",
+            row.label
+        );
     }
     assert_eq!(words.vocabulary.verbs.mean, 0.0);
 }
@@ -44,13 +59,28 @@ fn control_converges_like_fig_5a_and_names_win_table_1() {
 fn motor_converges_twice_like_fig_5b_and_takes_when_alone_table_2() {
     let summary = run("scenarios/paper_motor.ron");
     let motor = condition(&summary, "words_and_actions");
-    let phases: Vec<_> = motor.convergence.iter().map(|p| (p.phase_start, p.phase_end)).collect();
+    let phases: Vec<_> = motor
+        .convergence
+        .iter()
+        .map(|p| (p.phase_start, p.phase_end))
+        .collect();
     assert_eq!(phases, [(1, 70), (71, 300)]);
     let first = motor.convergence[0].iteration.expect("first convergence");
     let second = motor.convergence[1].iteration.expect("second convergence");
-    assert!((47.0..=71.0).contains(&first), "first convergence at {first} (paper: 59)");
-    assert!((145.0..=200.0).contains(&second), "second convergence at {second} (paper: 173)");
-    let absent: Vec<_> = motor.qtable.contexts.iter().filter(|r| r.label.contains("caregiver absent")).collect();
+    assert!(
+        (47.0..=71.0).contains(&first),
+        "first convergence at {first} (paper: 59)"
+    );
+    assert!(
+        (145.0..=200.0).contains(&second),
+        "second convergence at {second} (paper: 173)"
+    );
+    let absent: Vec<_> = motor
+        .qtable
+        .contexts
+        .iter()
+        .filter(|r| r.label.contains("caregiver absent"))
+        .collect();
     assert_eq!(absent.len(), 3, "one caregiver-absent context per need");
     for row in absent {
         assert_eq!(best(&row.values.0).0, "take", "{}", row.label);
@@ -60,14 +90,22 @@ fn motor_converges_twice_like_fig_5b_and_takes_when_alone_table_2() {
 #[test]
 fn gestures_enlarge_the_vocabulary_like_fig_7() {
     let summary = run("scenarios/paper_vocabulary.ron");
-    let (words, motor) = (condition(&summary, "words_only"), condition(&summary, "words_and_actions"));
+    let (words, motor) = (
+        condition(&summary, "words_only"),
+        condition(&summary, "words_and_actions"),
+    );
     assert!(motor.vocabulary.total.mean > words.vocabulary.total.mean);
-    assert!(words.vocabulary.verbs.per_rep.iter().all(|&v| v == 0), "no verbs without actions");
+    assert!(
+        words.vocabulary.verbs.per_rep.iter().all(|&v| v == 0),
+        "no verbs without actions"
+    );
     assert!(motor.vocabulary.verbs.mean > 0.0);
     let test = summary
         .tests
         .iter()
-        .find(|t| t.metric == "vocabulary.total" && t.a == "words_only" && t.b == "words_and_actions")
+        .find(|t| {
+            t.metric == "vocabulary.total" && t.a == "words_only" && t.b == "words_and_actions"
+        })
         .expect("a Welch test of the total vocabulary");
     assert!(test.p < 0.001, "p = {}", test.p);
     assert!(test.t.unwrap() < 0.0);
@@ -77,5 +115,8 @@ fn gestures_enlarge_the_vocabulary_like_fig_7() {
 fn conditions_keep_their_streams_across_files() {
     let alone = run("scenarios/paper_control.ron");
     let both = run("scenarios/paper_vocabulary.ron");
-    assert_eq!(condition(&alone, "words_only"), condition(&both, "words_only"));
+    assert_eq!(
+        condition(&alone, "words_only"),
+        condition(&both, "words_only")
+    );
 }

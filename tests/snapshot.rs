@@ -3,7 +3,7 @@
 
 use motorlex::experiment::{collect, run_batch};
 use motorlex::scenario;
-use motorlex::world::{new_world, schedule, snapshot, spawn_rep, RobotId};
+use motorlex::world::{RobotId, new_world, schedule, snapshot, spawn_rep};
 use std::path::Path;
 use std::sync::Arc;
 
@@ -25,8 +25,20 @@ fn world_state_after_100_iterations_of_paper_motor() {
     // RobotState captures 18 components; the robot's 19th, its Needs list, follows from NeedOf.
     // A component added to robots must be added to the state too.
     let components = world.inspect_entity(robots[0]).unwrap().count();
-    assert_eq!(components, 18 + 1, "a robot component is missing from the snapshot");
-    assert_eq!((state.robots.len(), state.needs.len(), state.objects.len(), state.caregivers.len()), (1, 3, 6, 1));
+    assert_eq!(
+        components,
+        18 + 1,
+        "a robot component is missing from the snapshot"
+    );
+    assert_eq!(
+        (
+            state.robots.len(),
+            state.needs.len(),
+            state.objects.len(),
+            state.caregivers.len()
+        ),
+        (1, 3, 6, 1)
+    );
     assert_eq!(state.clock.0, 100);
     assert_eq!(state.robots[0].history.0.len(), 100);
     insta::assert_ron_snapshot!("paper_motor_seed1_100_iterations", state);
@@ -40,7 +52,10 @@ fn a_repetition_does_not_depend_on_its_batch() {
         let alone = run_batch(&setup, 0, rep..rep + 1, &|_| ());
         assert_eq!(alone[0], together[rep as usize], "rep {rep}");
     }
-    assert_ne!(together[0].steps, together[1].steps, "reps have their own streams");
+    assert_ne!(
+        together[0].steps, together[1].steps,
+        "reps have their own streams"
+    );
 }
 
 #[test]
@@ -55,6 +70,11 @@ fn spawn_order_does_not_matter() {
         tick.run(&mut world);
     }
     let shuffled = collect(&setup, &mut world);
-    assert_eq!(shuffled.iter().map(|r| r.id).collect::<Vec<_>>(), (0..3).map(|rep| RobotId { rep, index: 0 }).collect::<Vec<_>>());
+    assert_eq!(
+        shuffled.iter().map(|r| r.id).collect::<Vec<_>>(),
+        (0..3)
+            .map(|rep| RobotId { rep, index: 0 })
+            .collect::<Vec<_>>()
+    );
     assert_eq!(shuffled, run_batch(&setup, 0, 0..3, &|_| ()));
 }

@@ -8,7 +8,10 @@ use std::fs;
 use std::path::Path;
 
 fn output_error(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
-    move |source| Error::Output { path: path.to_owned(), source }
+    move |source| Error::Output {
+        path: path.to_owned(),
+        source,
+    }
 }
 
 /// Writes the results under `dir`. A `summary.json` left by an earlier run is removed first,
@@ -18,7 +21,9 @@ pub fn write_outputs(dir: &Path, summary: &Summary, curves: &Curves) -> Result<(
     fs::create_dir_all(dir).map_err(output_error(dir))?;
     let final_path = dir.join("summary.json");
     match fs::remove_file(&final_path) {
-        Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(output_error(&final_path)(e)),
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+            return Err(output_error(&final_path)(e));
+        }
         _ => {}
     }
 

@@ -6,5 +6,5 @@ mod summary;
 mod text;
 
 pub use files::write_outputs;
-pub use summary::{summarize, ConditionSummary, Curves, Dist, PhaseSummary, Summary, TestSummary};
+pub use summary::{ConditionSummary, Curves, Dist, PhaseSummary, Summary, TestSummary, summarize};
 pub use text::human_summary;

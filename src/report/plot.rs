@@ -22,25 +22,50 @@ pub fn reward_figure(summary: &Summary, curves: &Curves) -> String {
         let drawn = (|| -> Result<(), Box<dyn std::error::Error + '_>> {
             root.fill(&WHITE)?;
             let mut chart = ChartBuilder::on(&root)
-                .caption(format!("{}: mean moving-average reward", summary.scenario), ("sans-serif", 22))
+                .caption(
+                    format!("{}: mean moving-average reward", summary.scenario),
+                    ("sans-serif", 22),
+                )
                 .margin(12)
                 .x_label_area_size(40)
                 .y_label_area_size(50)
                 .build_cartesian_2d(1f64..iterations as f64, -1.05f64..1.05f64)?;
-            chart.configure_mesh().x_desc("iteration").y_desc("reward (moving average)").draw()?;
+            chart
+                .configure_mesh()
+                .x_desc("iteration")
+                .y_desc("reward (moving average)")
+                .draw()?;
             for (k, (name, curve)) in curves.names.iter().zip(&curves.curves).enumerate() {
                 let colour = COLOURS[k % COLOURS.len()];
-                let points = curve.iter().enumerate().map(|(i, &(m, _))| ((i + 1) as f64, m));
+                let points = curve
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &(m, _))| ((i + 1) as f64, m));
                 chart
                     .draw_series(LineSeries::new(points, colour.stroke_width(2)))?
                     .label(name.as_str())
-                    .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], colour.stroke_width(2)));
-                let marks = summary.conditions.get(k).into_iter().flat_map(|c| &c.convergence);
+                    .legend(move |(x, y)| {
+                        PathElement::new([(x, y), (x + 20, y)], colour.stroke_width(2))
+                    });
+                let marks = summary
+                    .conditions
+                    .get(k)
+                    .into_iter()
+                    .flat_map(|c| &c.convergence);
                 for at in marks.filter_map(|p| p.iteration) {
-                    chart.draw_series(DashedLineSeries::new([(at, -1.05), (at, 1.05)], 4, 4, colour.stroke_width(1)))?;
+                    chart.draw_series(DashedLineSeries::new(
+                        [(at, -1.05), (at, 1.05)],
+                        4,
+                        4,
+                        colour.stroke_width(1),
+                    ))?;
                 }
             }
-            chart.configure_series_labels().border_style(BLACK).background_style(WHITE).draw()?;
+            chart
+                .configure_series_labels()
+                .border_style(BLACK)
+                .background_style(WHITE)
+                .draw()?;
             root.present()?;
             Ok(())
         })();

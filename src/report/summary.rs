@@ -5,8 +5,8 @@ use crate::lexicon::Gesture;
 use crate::robot::Arm;
 use crate::scenario::Setup;
 use crate::stats::{convergence, mean_sd, moving_average, welch};
-use serde::ser::{Serialize, Serializer};
 use serde::Serialize as DeriveSerialize;
+use serde::ser::{Serialize, Serializer};
 
 /// Keys and values serialized as a JSON object in this order.
 #[derive(Clone, Debug, PartialEq)]
@@ -37,7 +37,11 @@ pub struct Dist {
 impl Dist {
     fn of(values: Vec<u32>) -> Self {
         let (mean, sd) = mean_sd(&values.iter().map(|&v| f64::from(v)).collect::<Vec<_>>());
-        Self { mean: round(mean, 6), sd: round(sd, 6), per_rep: values }
+        Self {
+            mean: round(mean, 6),
+            sd: round(sd, 6),
+            per_rep: values,
+        }
     }
 }
 
@@ -152,7 +156,10 @@ pub struct Curves {
 
 fn curve(results: &[RobotResult], iterations: usize, window: usize) -> Vec<(f64, f64)> {
     let (mut sum, mut sum2) = (vec![0.0f64; iterations], vec![0.0f64; iterations]);
-    let (mut rewards, mut ma) = (Vec::with_capacity(iterations), Vec::with_capacity(iterations));
+    let (mut rewards, mut ma) = (
+        Vec::with_capacity(iterations),
+        Vec::with_capacity(iterations),
+    );
     for r in results {
         rewards.clear();
         rewards.extend(r.steps.iter().map(|s| s.reward));
@@ -167,18 +174,31 @@ fn curve(results: &[RobotResult], iterations: usize, window: usize) -> Vec<(f64,
         .zip(&sum2)
         .map(|(&s, &s2)| {
             let mean = s / n;
-            let var = if n > 1.0 { ((s2 - n * mean * mean) / (n - 1.0)).max(0.0) } else { 0.0 };
+            let var = if n > 1.0 {
+                ((s2 - n * mean * mean) / (n - 1.0)).max(0.0)
+            } else {
+                0.0
+            };
             (round(mean, 6), round(var.sqrt(), 6))
         })
         .collect()
 }
 
-fn failures_before_first_success(setup: &Setup, results: &[RobotResult], start: u32, end: u32) -> OrderedMap {
+fn failures_before_first_success(
+    setup: &Setup,
+    results: &[RobotResult],
+    start: u32,
+    end: u32,
+) -> OrderedMap {
     let needs = setup.needs.len();
     let mut totals = vec![0u64; needs];
     for r in results {
         let mut done = vec![false; needs];
-        let phase = r.steps.iter().skip(start as usize - 1).take((end - start + 1) as usize);
+        let phase = r
+            .steps
+            .iter()
+            .skip(start as usize - 1)
+            .take((end - start + 1) as usize);
         for s in phase {
             let n = usize::from(s.need);
             if s.satisfied {
@@ -189,15 +209,27 @@ fn failures_before_first_success(setup: &Setup, results: &[RobotResult], start: 
         }
     }
     let n = results.len().max(1) as f64;
-    OrderedMap(setup.needs.iter().zip(totals).map(|(name, t)| (name.clone(), round(t as f64 / n, 6))).collect())
+    OrderedMap(
+        setup
+            .needs
+            .iter()
+            .zip(totals)
+            .map(|(name, t)| (name.clone(), round(t as f64 / n, 6)))
+            .collect(),
+    )
 }
 
 /// The label of a context: need, caregiver presence, and objects out of reach.
 pub fn context_label(setup: &Setup, bits: u64) -> String {
     let needs = setup.needs.len();
-    let need = (0..needs).find(|&i| bits & (1 << i) != 0).map_or("none", |i| setup.needs[i].as_str());
+    let need = (0..needs)
+        .find(|&i| bits & (1 << i) != 0)
+        .map_or("none", |i| setup.needs[i].as_str());
     let present = bits & (1 << needs) != 0;
-    let mut label = format!("{need}, caregiver {}", if present { "present" } else { "absent" });
+    let mut label = format!(
+        "{need}, caregiver {}",
+        if present { "present" } else { "absent" }
+    );
     let out: Vec<&str> = setup
         .objects
         .iter()
@@ -223,7 +255,10 @@ pub fn arm_label(setup: &Setup, arm: Arm) -> String {
 pub fn summarize(setup: &Setup, reps: u32, results: &[Vec<RobotResult>]) -> (Summary, Curves) {
     let iterations = setup.iterations as usize;
     let mut conditions = Vec::new();
-    let mut curves = Curves { names: Vec::new(), curves: Vec::new() };
+    let mut curves = Curves {
+        names: Vec::new(),
+        curves: Vec::new(),
+    };
     for (cond, robots) in setup.conditions.iter().zip(results) {
         let c = curve(robots, iterations, setup.window as usize);
         let mean: Vec<f64> = c.iter().map(|&(m, _)| m).collect();
@@ -235,7 +270,9 @@ pub fn summarize(setup: &Setup, reps: u32, results: &[Vec<RobotResult>]) -> (Sum
                 phase_start: start,
                 phase_end: end,
                 iteration: convergence(&mean, start as usize, end as usize).map(|i| i as f64),
-                failures_before_first_success: failures_before_first_success(setup, robots, start, end),
+                failures_before_first_success: failures_before_first_success(
+                    setup, robots, start, end,
+                ),
             })
             .collect();
         let first = robots.first();
@@ -250,7 +287,12 @@ pub fn summarize(setup: &Setup, reps: u32, results: &[Vec<RobotResult>]) -> (Sum
                         .map(|(context, values)| ContextRow {
                             label: context_label(setup, context.bits),
                             values: OrderedMap(
-                                r.table.arms.iter().zip(values).map(|(&a, &v)| (arm_label(setup, a), round(f64::from(v), 4))).collect(),
+                                r.table
+                                    .arms
+                                    .iter()
+                                    .zip(values)
+                                    .map(|(&a, &v)| (arm_label(setup, a), round(f64::from(v), 4)))
+                                    .collect(),
                             ),
                         })
                         .collect()
@@ -277,11 +319,20 @@ pub fn summarize(setup: &Setup, reps: u32, results: &[Vec<RobotResult>]) -> (Sum
     for i in 0..conditions.len() {
         for j in i + 1..conditions.len() {
             for (metric, pick) in [
-                ("vocabulary.total", (|v: &Vocabulary| &v.total) as fn(&Vocabulary) -> &Dist),
+                (
+                    "vocabulary.total",
+                    (|v: &Vocabulary| &v.total) as fn(&Vocabulary) -> &Dist,
+                ),
                 ("vocabulary.nouns", |v: &Vocabulary| &v.nouns),
                 ("vocabulary.verbs", |v: &Vocabulary| &v.verbs),
             ] {
-                let sample = |c: &ConditionSummary| pick(&c.vocabulary).per_rep.iter().map(|&v| f64::from(v)).collect::<Vec<_>>();
+                let sample = |c: &ConditionSummary| {
+                    pick(&c.vocabulary)
+                        .per_rep
+                        .iter()
+                        .map(|&v| f64::from(v))
+                        .collect::<Vec<_>>()
+                };
                 if let Some(w) = welch(&sample(&conditions[i]), &sample(&conditions[j])) {
                     tests.push(TestSummary {
                         metric: metric.to_owned(),

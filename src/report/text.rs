@@ -10,13 +10,25 @@ fn dist(d: &Dist) -> String {
 /// Convergence, vocabulary and the rep-0 Q-table of each condition, then the tests.
 pub fn human_summary(summary: &Summary) -> String {
     let mut out = String::new();
-    let _ = writeln!(out, "{} — seed {}, {} reps", summary.scenario, summary.seed, summary.reps);
+    let _ = writeln!(
+        out,
+        "{} — seed {}, {} reps",
+        summary.scenario, summary.seed, summary.reps
+    );
     for c in &summary.conditions {
-        let _ = writeln!(out, "\n{} ({} iterations, window {})", c.name, c.iterations, c.window);
+        let _ = writeln!(
+            out,
+            "\n{} ({} iterations, window {})",
+            c.name, c.iterations, c.window
+        );
         for p in &c.convergence {
             let at = p.iteration.map_or("never".to_owned(), |i| format!("{i}"));
-            let failures: Vec<String> =
-                p.failures_before_first_success.0.iter().map(|(n, f)| format!("{n} {f:.1}")).collect();
+            let failures: Vec<String> = p
+                .failures_before_first_success
+                .0
+                .iter()
+                .map(|(n, f)| format!("{n} {f:.1}"))
+                .collect();
             let _ = writeln!(
                 out,
                 "  phase {}..{}: converges at {at}; failures before first success: {}",
@@ -26,9 +38,25 @@ pub fn human_summary(summary: &Summary) -> String {
             );
         }
         let v = &c.vocabulary;
-        let _ = writeln!(out, "  vocabulary: total {}, nouns {}, verbs {}", dist(&v.total), dist(&v.nouns), dist(&v.verbs));
-        let _ = writeln!(out, "  Q-table of rep {} robot {}:", c.qtable.rep, c.qtable.robot);
-        let width = c.qtable.contexts.iter().map(|r| r.label.len()).max().unwrap_or(0);
+        let _ = writeln!(
+            out,
+            "  vocabulary: total {}, nouns {}, verbs {}",
+            dist(&v.total),
+            dist(&v.nouns),
+            dist(&v.verbs)
+        );
+        let _ = writeln!(
+            out,
+            "  Q-table of rep {} robot {}:",
+            c.qtable.rep, c.qtable.robot
+        );
+        let width = c
+            .qtable
+            .contexts
+            .iter()
+            .map(|r| r.label.len())
+            .max()
+            .unwrap_or(0);
         if let Some(first) = c.qtable.contexts.first() {
             let _ = write!(out, "    {:width$}", "");
             for (arm, _) in &first.values.0 {
@@ -46,7 +74,11 @@ pub fn human_summary(summary: &Summary) -> String {
     }
     for t in &summary.tests {
         let t_text = t.t.map_or("-".to_owned(), |t| format!("{t:.2}"));
-        let _ = writeln!(out, "\n{}: {} vs {}: Welch t = {t_text}, p = {:.2e}", t.metric, t.a, t.b, t.p);
+        let _ = writeln!(
+            out,
+            "\n{}: {} vs {}: Welch t = {t_text}, p = {:.2e}",
+            t.metric, t.a, t.b, t.p
+        );
     }
     out
 }

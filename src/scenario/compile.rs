@@ -113,7 +113,12 @@ pub struct ConditionSetup {
 
 type Problems = Vec<(Vec<Step<'static>>, String)>;
 
-fn check(problems: &mut Problems, ok: bool, at: Vec<Step<'static>>, message: impl FnOnce() -> String) {
+fn check(
+    problems: &mut Problems,
+    ok: bool,
+    at: Vec<Step<'static>>,
+    message: impl FnOnce() -> String,
+) {
     if !ok {
         problems.push((at, message()));
     }
@@ -121,123 +126,270 @@ fn check(problems: &mut Problems, ok: bool, at: Vec<Step<'static>>, message: imp
 
 fn duplicates<'a>(names: impl Iterator<Item = &'a str>) -> Vec<(usize, &'a str)> {
     let names: Vec<&str> = names.collect();
-    (0..names.len()).filter(|&i| names[..i].contains(&names[i])).map(|i| (i, names[i])).collect()
+    (0..names.len())
+        .filter(|&i| names[..i].contains(&names[i]))
+        .map(|i| (i, names[i]))
+        .collect()
 }
 
 /// Validates `s`, returning every problem with the path of the offending value.
 pub(super) fn compile(s: &Scenario) -> Result<Setup, Problems> {
     let mut p = Problems::new();
-    check(&mut p, !s.name.trim().is_empty(), vec![Field("name")], || "the scenario needs a name".into());
-    check(&mut p, (1..=1_000_000).contains(&s.reps), vec![Field("reps")], || {
-        format!("reps must be between 1 and 1000000, not {}", s.reps)
-    });
+    check(
+        &mut p,
+        !s.name.trim().is_empty(),
+        vec![Field("name")],
+        || "the scenario needs a name".into(),
+    );
+    check(
+        &mut p,
+        (1..=1_000_000).contains(&s.reps),
+        vec![Field("reps")],
+        || format!("reps must be between 1 and 1000000, not {}", s.reps),
+    );
     check(&mut p, s.iterations >= 1, vec![Field("iterations")], || {
         format!("iterations must be at least 1, not {}", s.iterations)
     });
-    check(&mut p, s.iterations <= 10_000_000, vec![Field("iterations")], || {
-        "iterations must be at most 10000000".into()
-    });
-    check(&mut p, s.window >= 1 && s.window <= s.iterations.max(1), vec![Field("window")], || {
-        format!("window must be between 1 and iterations ({}), not {}", s.iterations, s.window)
-    });
+    check(
+        &mut p,
+        s.iterations <= 10_000_000,
+        vec![Field("iterations")],
+        || "iterations must be at most 10000000".into(),
+    );
+    check(
+        &mut p,
+        s.window >= 1 && s.window <= s.iterations.max(1),
+        vec![Field("window")],
+        || {
+            format!(
+                "window must be between 1 and iterations ({}), not {}",
+                s.iterations, s.window
+            )
+        },
+    );
 
-    check(&mut p, !s.needs.is_empty(), vec![Field("needs")], || "at least one need is required".into());
-    for (i, name) in duplicates(s.needs.iter().map(String::as_str)) {
-        p.push((vec![Field("needs"), Index(i)], format!("need \"{name}\" is listed twice")));
-    }
-    check(&mut p, !s.proto_words.is_empty(), vec![Field("proto_words")], || {
-        "the vocabulary is empty: give at least one proto-word".into()
+    check(&mut p, !s.needs.is_empty(), vec![Field("needs")], || {
+        "at least one need is required".into()
     });
+    for (i, name) in duplicates(s.needs.iter().map(String::as_str)) {
+        p.push((
+            vec![Field("needs"), Index(i)],
+            format!("need \"{name}\" is listed twice"),
+        ));
+    }
+    check(
+        &mut p,
+        !s.proto_words.is_empty(),
+        vec![Field("proto_words")],
+        || "the vocabulary is empty: give at least one proto-word".into(),
+    );
     for (i, word) in duplicates(s.proto_words.iter().map(String::as_str)) {
-        p.push((vec![Field("proto_words"), Index(i)], format!("proto-word \"{word}\" is listed twice")));
+        p.push((
+            vec![Field("proto_words"), Index(i)],
+            format!("proto-word \"{word}\" is listed twice"),
+        ));
     }
     for (i, word) in s.proto_words.iter().enumerate() {
-        check(&mut p, !word.is_empty() && !word.contains(char::is_whitespace), vec![Field("proto_words"), Index(i)], || {
-            format!("proto-word \"{word}\" must be one word without spaces")
-        });
+        check(
+            &mut p,
+            !word.is_empty() && !word.contains(char::is_whitespace),
+            vec![Field("proto_words"), Index(i)],
+            || format!("proto-word \"{word}\" must be one word without spaces"),
+        );
     }
 
-    check(&mut p, !s.objects.is_empty(), vec![Field("objects")], || "at least one object is required".into());
-    check(&mut p, s.objects.len() <= 255, vec![Field("objects")], || "at most 255 objects".into());
-    check(&mut p, s.needs.len() + s.objects.len() < 64, vec![Field("objects")], || {
-        "needs and objects together must be fewer than 64 (a context is a 64-bit set)".into()
-    });
+    check(
+        &mut p,
+        !s.objects.is_empty(),
+        vec![Field("objects")],
+        || "at least one object is required".into(),
+    );
+    check(
+        &mut p,
+        s.objects.len() <= 255,
+        vec![Field("objects")],
+        || "at most 255 objects".into(),
+    );
+    check(
+        &mut p,
+        s.needs.len() + s.objects.len() < 64,
+        vec![Field("objects")],
+        || "needs and objects together must be fewer than 64 (a context is a 64-bit set)".into(),
+    );
     for (i, name) in duplicates(s.objects.iter().map(|o| o.name.as_str())) {
-        p.push((vec![Field("objects"), Index(i), Field("name")], format!("object \"{name}\" is listed twice")));
+        p.push((
+            vec![Field("objects"), Index(i), Field("name")],
+            format!("object \"{name}\" is listed twice"),
+        ));
     }
     let features = s.objects.first().map_or(0, |o| o.features.len());
     for (i, o) in s.objects.iter().enumerate() {
         let at = |f| vec![Field("objects"), Index(i), Field(f)];
         check(&mut p, s.needs.contains(&o.affords), at("affords"), || {
-            format!("object \"{}\" affords \"{}\", which is not a need (needs: {})", o.name, o.affords, s.needs.join(", "))
+            format!(
+                "object \"{}\" affords \"{}\", which is not a need (needs: {})",
+                o.name,
+                o.affords,
+                s.needs.join(", ")
+            )
         });
-        check(&mut p, !o.name.is_empty() && !o.name.contains(char::is_whitespace), at("name"), || {
-            format!("object name \"{}\" must be one word without spaces", o.name)
-        });
+        check(
+            &mut p,
+            !o.name.is_empty() && !o.name.contains(char::is_whitespace),
+            at("name"),
+            || format!("object name \"{}\" must be one word without spaces", o.name),
+        );
         check(&mut p, !s.proto_words.contains(&o.name), at("name"), || {
             format!("object name \"{}\" is also a proto-word", o.name)
         });
-        check(&mut p, Gesture::ALL.iter().all(|g| g.verb() != o.name), at("name"), || {
-            format!("object name \"{}\" is also a verb", o.name)
-        });
-        check(&mut p, !o.features.is_empty() && o.features.len() == features, at("features"), || {
-            format!("object \"{}\" has {} features; every object needs the same number (at least 1)", o.name, o.features.len())
-        });
-        check(&mut p, o.features.iter().all(|f| f.is_finite()), at("features"), || "features must be finite".into());
+        check(
+            &mut p,
+            Gesture::ALL.iter().all(|g| g.verb() != o.name),
+            at("name"),
+            || format!("object name \"{}\" is also a verb", o.name),
+        );
+        check(
+            &mut p,
+            !o.features.is_empty() && o.features.len() == features,
+            at("features"),
+            || {
+                format!(
+                    "object \"{}\" has {} features; every object needs the same number (at least 1)",
+                    o.name,
+                    o.features.len()
+                )
+            },
+        );
+        check(
+            &mut p,
+            o.features.iter().all(|f| f.is_finite()),
+            at("features"),
+            || "features must be finite".into(),
+        );
         let (x, y, z) = o.position;
-        check(&mut p, [x, y, z].iter().all(|v| v.is_finite()), at("position"), || "position must be finite".into());
+        check(
+            &mut p,
+            [x, y, z].iter().all(|v| v.is_finite()),
+            at("position"),
+            || "position must be finite".into(),
+        );
     }
     for (i, need) in s.needs.iter().enumerate() {
-        check(&mut p, s.objects.iter().any(|o| &o.affords == need), vec![Field("needs"), Index(i)], || {
-            format!("no object affords need \"{need}\": it could never be satisfied")
-        });
+        check(
+            &mut p,
+            s.objects.iter().any(|o| &o.affords == need),
+            vec![Field("needs"), Index(i)],
+            || format!("no object affords need \"{need}\": it could never be satisfied"),
+        );
     }
     for (i, word) in s.proto_words.iter().enumerate() {
-        check(&mut p, Gesture::ALL.iter().all(|g| g.verb() != word), vec![Field("proto_words"), Index(i)], || {
-            format!("proto-word \"{word}\" is also a verb")
-        });
+        check(
+            &mut p,
+            Gesture::ALL.iter().all(|g| g.verb() != word),
+            vec![Field("proto_words"), Index(i)],
+            || format!("proto-word \"{word}\" is also a verb"),
+        );
     }
 
     let pop = &s.population;
-    check(&mut p, pop.robots >= 1, vec![Field("population"), Field("robots")], || "at least one robot".into());
-    check(&mut p, pop.caregivers >= 1 && pop.caregivers <= pop.robots.max(1), vec![Field("population"), Field("caregivers")], || {
-        format!("caregivers must be between 1 and robots ({})", pop.robots)
-    });
+    check(
+        &mut p,
+        pop.robots >= 1,
+        vec![Field("population"), Field("robots")],
+        || "at least one robot".into(),
+    );
+    check(
+        &mut p,
+        pop.caregivers >= 1 && pop.caregivers <= pop.robots.max(1),
+        vec![Field("population"), Field("caregivers")],
+        || format!("caregivers must be between 1 and robots ({})", pop.robots),
+    );
 
     let r = &s.robot;
     let at = |f| vec![Field("robot"), Field(f)];
-    check(&mut p, r.reach_radius >= 0.0 && r.reach_radius.is_finite(), at("reach_radius"), || "reach_radius must be a distance >= 0".into());
-    check(&mut p, r.h >= 1.0 && r.h.is_finite(), at("h"), || format!("h must be at least 1, not {}", r.h));
-    check(&mut p, (0.0..=1.0).contains(&r.epsilon), at("epsilon"), || format!("epsilon is a probability, not {}", r.epsilon));
-    check(&mut p, r.initial_q.0 <= r.initial_q.1 && r.initial_q.0.is_finite() && r.initial_q.1.is_finite(), at("initial_q"), || {
-        "initial_q is (min, max) with min <= max".into()
+    check(
+        &mut p,
+        r.reach_radius >= 0.0 && r.reach_radius.is_finite(),
+        at("reach_radius"),
+        || "reach_radius must be a distance >= 0".into(),
+    );
+    check(&mut p, r.h >= 1.0 && r.h.is_finite(), at("h"), || {
+        format!("h must be at least 1, not {}", r.h)
     });
-    for (f, v) in [("affordance_rate", r.affordance_rate), ("naming_rate", r.naming_rate)] {
-        check(&mut p, v > 0.0 && v.is_finite(), at(f), || format!("{f} must be positive, not {v}"));
+    check(
+        &mut p,
+        (0.0..=1.0).contains(&r.epsilon),
+        at("epsilon"),
+        || format!("epsilon is a probability, not {}", r.epsilon),
+    );
+    check(
+        &mut p,
+        r.initial_q.0 <= r.initial_q.1 && r.initial_q.0.is_finite() && r.initial_q.1.is_finite(),
+        at("initial_q"),
+        || "initial_q is (min, max) with min <= max".into(),
+    );
+    for (f, v) in [
+        ("affordance_rate", r.affordance_rate),
+        ("naming_rate", r.naming_rate),
+    ] {
+        check(&mut p, v > 0.0 && v.is_finite(), at(f), || {
+            format!("{f} must be positive, not {v}")
+        });
     }
-    for (f, v) in [("new_word_q", r.new_word_q), ("reward_success", r.reward_success), ("reward_failure", r.reward_failure)] {
-        check(&mut p, v.is_finite(), at(f), || format!("{f} must be finite"));
+    for (f, v) in [
+        ("new_word_q", r.new_word_q),
+        ("reward_success", r.reward_success),
+        ("reward_failure", r.reward_failure),
+    ] {
+        check(&mut p, v.is_finite(), at(f), || {
+            format!("{f} must be finite")
+        });
     }
     let c = &s.caregiver;
     let at = |f| vec![Field("caregiver"), Field(f)];
-    check(&mut p, c.h >= 1.0 && c.h.is_finite(), at("h"), || format!("h must be at least 1, not {}", c.h));
-    check(&mut p, c.gesture_prior.is_finite(), at("gesture_prior"), || "gesture_prior must be finite".into());
-    check(&mut p, c.label.contains("{verb}") && c.label.contains("{object}"), at("label"), || {
-        format!("label \"{}\" must contain {{verb}} and {{object}}", c.label)
+    check(&mut p, c.h >= 1.0 && c.h.is_finite(), at("h"), || {
+        format!("h must be at least 1, not {}", c.h)
     });
+    check(
+        &mut p,
+        c.gesture_prior.is_finite(),
+        at("gesture_prior"),
+        || "gesture_prior must be finite".into(),
+    );
+    check(
+        &mut p,
+        c.label.contains("{verb}") && c.label.contains("{object}"),
+        at("label"),
+        || format!("label \"{}\" must contain {{verb}} and {{object}}", c.label),
+    );
 
-    check(&mut p, !s.conditions.is_empty(), vec![Field("conditions")], || "at least one condition is required".into());
+    check(
+        &mut p,
+        !s.conditions.is_empty(),
+        vec![Field("conditions")],
+        || "at least one condition is required".into(),
+    );
     for (i, name) in duplicates(s.conditions.iter().map(|c| c.name.as_str())) {
-        p.push((vec![Field("conditions"), Index(i), Field("name")], format!("condition \"{name}\" is listed twice")));
+        p.push((
+            vec![Field("conditions"), Index(i), Field("name")],
+            format!("condition \"{name}\" is listed twice"),
+        ));
     }
     let mut conditions = Vec::new();
     for (i, cond) in s.conditions.iter().enumerate() {
         let at = |f| vec![Field("conditions"), Index(i), Field(f)];
-        check(&mut p, !cond.name.is_empty(), at("name"), || "a condition needs a name".into());
+        check(&mut p, !cond.name.is_empty(), at("name"), || {
+            "a condition needs a name".into()
+        });
         let mut gestures = cond.gestures.clone();
         gestures.sort();
         gestures.dedup();
-        check(&mut p, gestures.len() == cond.gestures.len(), at("gestures"), || "a gesture is listed twice".into());
+        check(
+            &mut p,
+            gestures.len() == cond.gestures.len(),
+            at("gestures"),
+            || "a gesture is listed twice".into(),
+        );
         let mut present = cond.initially_present;
         let mut last = 0;
         let mut changes = Vec::new();
@@ -248,19 +400,37 @@ pub(super) fn compile(s: &Scenario) -> Result<Setup, Problems> {
             };
             let here = vec![Field("conditions"), Index(i), Field("presence"), Index(k)];
             if now == present {
-                p.push((here, format!("the caregiver is already {} before iteration {at_iter}", if now { "present" } else { "absent" })));
+                p.push((
+                    here,
+                    format!(
+                        "the caregiver is already {} before iteration {at_iter}",
+                        if now { "present" } else { "absent" }
+                    ),
+                ));
             } else if at_iter <= last || i64::from(at_iter) > s.iterations || at_iter < 1 {
-                p.push((here, format!("iteration {at_iter} must be after {last} and within 1..={}", s.iterations)));
+                p.push((
+                    here,
+                    format!(
+                        "iteration {at_iter} must be after {last} and within 1..={}",
+                        s.iterations
+                    ),
+                ));
             }
             present = now;
             last = at_iter;
-            changes.push(PresenceChange { at: at_iter, present: now });
+            changes.push(PresenceChange {
+                at: at_iter,
+                present: now,
+            });
         }
         conditions.push(ConditionSetup {
             name: cond.name.clone(),
             key: name_key(&cond.name),
             gestures: cond.gestures.clone(),
-            presence: PresenceSchedule { initially_present: cond.initially_present, changes },
+            presence: PresenceSchedule {
+                initially_present: cond.initially_present,
+                changes,
+            },
         });
     }
     if !p.is_empty() {
@@ -268,14 +438,22 @@ pub(super) fn compile(s: &Scenario) -> Result<Setup, Problems> {
     }
 
     let mut dictionary = Dictionary::new();
-    let proto_words = s.proto_words.iter().map(|w| dictionary.intern(w, WordKind::Proto)).collect();
+    let proto_words = s
+        .proto_words
+        .iter()
+        .map(|w| dictionary.intern(w, WordKind::Proto))
+        .collect();
     let objects = s
         .objects
         .iter()
         .enumerate()
         .map(|(i, o)| ObjectSetup {
             name: dictionary.intern(&o.name, WordKind::Noun(i as u8)),
-            affords: s.needs.iter().position(|n| n == &o.affords).unwrap_or_default() as u8,
+            affords: s
+                .needs
+                .iter()
+                .position(|n| n == &o.affords)
+                .unwrap_or_default() as u8,
             features: o.features.clone(),
             position: Vec3::from(o.position),
         })

@@ -83,7 +83,9 @@ fn tokens(src: &str) -> Vec<(Tok, usize, usize)> {
 /// Index of the token after the value that starts at token `i`.
 fn skip_value(toks: &[(Tok, usize, usize)], mut i: usize) -> usize {
     // A value may be a name followed by a bracket: `Object(...)`, `Some(...)`.
-    if toks.get(i).is_some_and(|t| t.0 == Tok::Word) && toks.get(i + 1).is_some_and(|t| t.0 == Tok::Open) {
+    if toks.get(i).is_some_and(|t| t.0 == Tok::Word)
+        && toks.get(i + 1).is_some_and(|t| t.0 == Tok::Open)
+    {
         i += 1;
     }
     if toks.get(i).is_some_and(|t| t.0 == Tok::Open) {
@@ -187,8 +189,22 @@ mod tests {
     #[test]
     fn finds_fields_and_elements() {
         assert_eq!(at(&[Step::Field("window")]), (8, 13));
-        assert_eq!(at(&[Step::Field("objects"), Step::Index(0), Step::Field("affords")]), (5, 38));
-        assert_eq!(at(&[Step::Field("objects"), Step::Index(1), Step::Field("affords")]), (6, 45));
+        assert_eq!(
+            at(&[
+                Step::Field("objects"),
+                Step::Index(0),
+                Step::Field("affords")
+            ]),
+            (5, 38)
+        );
+        assert_eq!(
+            at(&[
+                Step::Field("objects"),
+                Step::Index(1),
+                Step::Field("affords")
+            ]),
+            (6, 45)
+        );
         assert_eq!(at(&[Step::Field("objects"), Step::Index(1)]), (6, 9));
     }
 

@@ -79,7 +79,10 @@ pub struct Population {
 
 impl Default for Population {
     fn default() -> Self {
-        Self { robots: 1, caregivers: 1 }
+        Self {
+            robots: 1,
+            caregivers: 1,
+        }
     }
 }
 
@@ -233,7 +236,12 @@ pub fn parse(path: &Path, src: &str) -> Result<Setup, Diagnostics> {
                 .into_iter()
                 .map(|(steps, message)| {
                     let (line, col) = locate::line_col(src, locate::locate(src, &steps));
-                    Located { path: path.to_owned(), line, col, message }
+                    Located {
+                        path: path.to_owned(),
+                        line,
+                        col,
+                        message,
+                    }
                 })
                 .collect(),
         )

@@ -16,7 +16,9 @@ pub fn respond(
     let setup = &rules.setup;
     for (presence, wards, mind, mut rng) in &mut caregivers {
         for robot in wards.iter() {
-            let Ok((intent, attempt, mut exchange)) = robots.get_mut(robot) else { continue };
+            let Ok((intent, attempt, mut exchange)) = robots.get_mut(robot) else {
+                continue;
+            };
             *exchange = Exchange::default();
             if !presence.present {
                 continue;
@@ -59,7 +61,9 @@ pub fn observe(
             continue;
         }
         for robot in wards.iter() {
-            let Ok((feedback, mut exchange)) = robots.get_mut(robot) else { continue };
+            let Ok((feedback, mut exchange)) = robots.get_mut(robot) else {
+                continue;
+            };
             if let (Some(stimulus), Some(object)) = (exchange.stimulus, exchange.given) {
                 mind.0.learn(stimulus, object, feedback.reward, h);
             }

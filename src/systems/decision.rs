@@ -1,11 +1,11 @@
 //! Decision and action stages: the robot picks what to do, and its gestures act on objects.
 
-use crate::robot::{aim, context_of, Act, Arm};
+use crate::robot::{Act, Arm, aim, context_of};
 use crate::world::{
     Affordance, Attempt, Intent, Memory, Motivation, Percept, Repertoire, Rules, Sight, Stream,
 };
-use rand::RngExt;
 use bevy_ecs::prelude::*;
+use rand::RngExt;
 
 /// Finds (or creates) the context row of each robot's situation and chooses greedily among
 /// its words and gestures; a gesture is aimed by the affordance perceptron.
@@ -26,26 +26,42 @@ pub fn decide(
     let (needs, count) = (setup.needs.len(), setup.objects.len());
     let (low, high) = setup.robot.initial_q;
     let epsilon = setup.robot.epsilon;
-    for (motivation, percept, sight, repertoire, affordance, mut memory, mut rng, mut intent) in &mut robots {
-        let Some(need) = motivation.active else { continue };
-        let context = context_of(need, percept.caregiver_present, percept.within_reach, needs, count);
+    for (motivation, percept, sight, repertoire, affordance, mut memory, mut rng, mut intent) in
+        &mut robots
+    {
+        let Some(need) = motivation.active else {
+            continue;
+        };
+        let context = context_of(
+            need,
+            percept.caregiver_present,
+            percept.within_reach,
+            needs,
+            count,
+        );
         let rng = &mut rng.0;
         let row = memory.0.row_for(context, |row| {
             for q in row {
-                *q = if high > low { rng.random_range(low..high) } else { low };
+                *q = if high > low {
+                    rng.random_range(low..high)
+                } else {
+                    low
+                };
             }
         });
         let arm = memory.0.choose(row, epsilon, rng);
         let act = match repertoire.0[arm] {
             Arm::Word(word) => Act::Say(word),
-            Arm::Gesture(gesture) => {
-                match aim(&affordance.0, need, sight.objects(), rng) {
-                    Some(target) => Act::Gesture(gesture, target),
-                    None => Act::Idle,
-                }
-            }
+            Arm::Gesture(gesture) => match aim(&affordance.0, need, sight.objects(), rng) {
+                Some(target) => Act::Gesture(gesture, target),
+                None => Act::Idle,
+            },
         };
-        *intent = Intent { row: row as u16, arm: arm as u16, act };
+        *intent = Intent {
+            row: row as u16,
+            arm: arm as u16,
+            act,
+        };
     }
 }
 
@@ -59,7 +75,10 @@ pub fn act(mut robots: Query<(&Intent, &Percept, &mut Attempt)>) {
                 let taken = (reached && gesture == crate::lexicon::Gesture::Take).then_some(target);
                 Attempt { reached, taken }
             }
-            Act::Say(_) | Act::Idle => Attempt { reached: true, taken: None },
+            Act::Say(_) | Act::Idle => Attempt {
+                reached: true,
+                taken: None,
+            },
         };
     }
 }

@@ -1,6 +1,6 @@
 //! Outcome and learning stages of the robot, and the metrics record.
 
-use crate::robot::{acquire, credit_name, Act};
+use crate::robot::{Act, acquire, credit_name};
 use crate::world::{
     Affordance, Affords, Attempt, Exchange, Feedback, History, Intent, Lexicon, Memory, Motivation,
     Naming, Repertoire, Rules, Sight, Step, Surroundings,
@@ -12,7 +12,13 @@ use bevy_ecs::prelude::*;
 pub fn settle(
     rules: Res<Rules>,
     objects: Query<&Affords>,
-    mut robots: Query<(&Motivation, &Surroundings, &Attempt, &Exchange, &mut Feedback)>,
+    mut robots: Query<(
+        &Motivation,
+        &Surroundings,
+        &Attempt,
+        &Exchange,
+        &mut Feedback,
+    )>,
 ) {
     let params = &rules.setup.robot;
     for (motivation, surroundings, attempt, exchange, mut feedback) in &mut robots {
@@ -25,8 +31,16 @@ pub fn settle(
                 .is_some_and(|a| a.0 == need),
             _ => false,
         };
-        let reward = if satisfied { params.reward_success } else { params.reward_failure };
-        *feedback = Feedback { obtained, reward, satisfied };
+        let reward = if satisfied {
+            params.reward_success
+        } else {
+            params.reward_failure
+        };
+        *feedback = Feedback {
+            obtained,
+            reward,
+            satisfied,
+        };
     }
 }
 
@@ -50,10 +64,22 @@ pub fn learn(
 ) {
     let setup = &rules.setup;
     let params = &setup.robot;
-    for (motivation, intent, exchange, feedback, sight, mut memory, mut repertoire, mut lexicon, mut affordance, mut naming) in
-        &mut robots
+    for (
+        motivation,
+        intent,
+        exchange,
+        feedback,
+        sight,
+        mut memory,
+        mut repertoire,
+        mut lexicon,
+        mut affordance,
+        mut naming,
+    ) in &mut robots
     {
-        let (Some(need), Act::Say(_) | Act::Gesture(..)) = (motivation.active, intent.act) else { continue };
+        let (Some(need), Act::Say(_) | Act::Gesture(..)) = (motivation.active, intent.act) else {
+            continue;
+        };
         let (row, arm) = (usize::from(intent.row), usize::from(intent.arm));
         memory.0.update(row, arm, feedback.reward, params.h);
         let obtained = feedback.obtained.filter(|_| feedback.satisfied);
@@ -62,21 +88,35 @@ pub fn learn(
             _ => None,
         };
         if let Some(object) = obtained {
-            affordance.0.train_one_hot(sight.of(object), usize::from(need));
+            affordance
+                .0
+                .train_one_hot(sight.of(object), usize::from(need));
         }
         if let Some((gesture, _)) = exchange.label {
             lexicon.0.insert(setup.verbs[gesture as usize]);
         }
-        let label = exchange.label.map(|(_, o)| o).filter(|&o| Some(o) != exchange.name_heard);
+        let label = exchange
+            .label
+            .map(|(_, o)| o)
+            .filter(|&o| Some(o) != exchange.name_heard);
         for object in [exchange.name_heard, label].into_iter().flatten() {
             let name = setup.objects[usize::from(object)].name;
-            let name_arm = acquire(name, true, &mut lexicon.0, &mut repertoire.0, &mut memory.0, params.new_word_q);
+            let name_arm = acquire(
+                name,
+                true,
+                &mut lexicon.0,
+                &mut repertoire.0,
+                &mut memory.0,
+                params.new_word_q,
+            );
             let got_it = obtained == Some(object);
             if let (true, true, Some(name_arm)) = (got_it, params.name_credit, name_arm) {
                 credit_name(&mut memory.0, row, arm, name_arm, feedback.reward, params.h);
             }
             match said.filter(|_| got_it) {
-                Some(word) => naming.0.train_hot(sight.of(object), &[word, usize::from(name)]),
+                Some(word) => naming
+                    .0
+                    .train_hot(sight.of(object), &[word, usize::from(name)]),
                 None => naming.0.train_one_hot(sight.of(object), usize::from(name)),
             }
         }
@@ -91,7 +131,11 @@ pub fn learn(
 pub fn record(mut robots: Query<(&Motivation, &Intent, &Feedback, &mut History)>) {
     for (motivation, intent, feedback, mut history) in &mut robots {
         if let (Some(need), Act::Say(_) | Act::Gesture(..)) = (motivation.active, intent.act) {
-            history.0.push(Step { need, satisfied: feedback.satisfied, reward: feedback.reward });
+            history.0.push(Step {
+                need,
+                satisfied: feedback.satisfied,
+                reward: feedback.reward,
+            });
         }
     }
 }

@@ -1,5 +1,8 @@
 //! The systems of each stage: thin adapters between components and the learning modules.
 
+// ECS queries name their components in one tuple; splitting them into aliases hides them.
+#![allow(clippy::type_complexity)]
+
 mod caregiver;
 mod decision;
 mod learning;

@@ -1,6 +1,8 @@
 //! Perception stage: what each robot sees of its caregiver and its table.
 
-use crate::world::{Body, CaredBy, Features, Percept, Position, Presence, SceneRevision, Sight, Surroundings};
+use crate::world::{
+    Body, CaredBy, Features, Percept, Position, Presence, SceneRevision, Sight, Surroundings,
+};
 use bevy_ecs::prelude::*;
 
 /// Sees whether the caregiver is present and, when the scene has changed, which objects are
@@ -21,7 +23,9 @@ pub fn perceive(
             let mut mask = 0u64;
             sight.features.clear();
             for (i, &object) in surroundings.0.iter().enumerate() {
-                let Ok((position, features)) = objects.get(object) else { continue };
+                let Ok((position, features)) = objects.get(object) else {
+                    continue;
+                };
                 if position.0.distance_squared(body.position) <= reach2 {
                     mask |= 1 << i;
                 }

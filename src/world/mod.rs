@@ -7,6 +7,6 @@ mod snapshot;
 mod spawn;
 
 pub use components::*;
-pub use schedule::{schedule, Stage, Tick};
-pub use snapshot::{snapshot, WorldState};
+pub use schedule::{Stage, Tick, schedule};
+pub use snapshot::{WorldState, snapshot};
 pub use spawn::{new_world, spawn_rep};

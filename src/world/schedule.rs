@@ -46,14 +46,20 @@ pub fn schedule() -> Schedule {
             .chain(),
     );
     schedule.add_systems((
-        (systems::advance_clock, systems::update_presence, systems::draw_needs)
+        (
+            systems::advance_clock,
+            systems::update_presence,
+            systems::draw_needs,
+        )
             .chain()
             .in_set(Stage::Motivation),
         systems::perceive.in_set(Stage::Perception),
         systems::decide.in_set(Stage::Decision),
         systems::act.in_set(Stage::Action),
         systems::respond.in_set(Stage::Caregiver),
-        (systems::settle, systems::observe).chain().in_set(Stage::Outcome),
+        (systems::settle, systems::observe)
+            .chain()
+            .in_set(Stage::Outcome),
         systems::learn.in_set(Stage::Learning),
         systems::record.in_set(Stage::Metrics),
     ));

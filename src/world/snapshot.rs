@@ -91,7 +91,16 @@ pub fn snapshot(world: &mut World) -> WorldState {
     let robots = world
         .query::<(
             Entity,
-            (&RobotId, &Stream, &Motivation, &Body, &Surroundings, &CaredBy, &Percept, &Sight),
+            (
+                &RobotId,
+                &Stream,
+                &Motivation,
+                &Body,
+                &Surroundings,
+                &CaredBy,
+                &Percept,
+                &Sight,
+            ),
             (&Memory, &Repertoire, &Lexicon, &Affordance, &Naming),
             (&Intent, &Attempt, &Exchange, &Feedback, &History),
         )>()
@@ -121,19 +130,33 @@ pub fn snapshot(world: &mut World) -> WorldState {
     let needs = world
         .query::<(Entity, &NeedOf, &Need, &Drive)>()
         .iter(world)
-        .map(|(entity, need_of, need, drive)| NeedState { entity, need_of: *need_of, need: *need, drive: *drive })
+        .map(|(entity, need_of, need, drive)| NeedState {
+            entity,
+            need_of: *need_of,
+            need: *need,
+            drive: *drive,
+        })
         .collect();
     let objects = world
-        .query::<(Entity, &ObjectId, &ObjectName, &Features, &Affords, &Position)>()
+        .query::<(
+            Entity,
+            &ObjectId,
+            &ObjectName,
+            &Features,
+            &Affords,
+            &Position,
+        )>()
         .iter(world)
-        .map(|(entity, id, name, features, affords, position)| ObjectState {
-            entity,
-            id: *id,
-            name: *name,
-            features: features.clone(),
-            affords: *affords,
-            position: *position,
-        })
+        .map(
+            |(entity, id, name, features, affords, position)| ObjectState {
+                entity,
+                id: *id,
+                name: *name,
+                features: features.clone(),
+                affords: *affords,
+                position: *position,
+            },
+        )
         .collect();
     let caregivers = world
         .query::<(Entity, &CaregiverId, &Stream, &Mind, &Presence)>()

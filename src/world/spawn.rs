@@ -5,7 +5,7 @@ use crate::bandit::ContextualBandit;
 use crate::caregiver::CaregiverMind;
 use crate::lexicon::{Gesture, WordSet};
 use crate::lms::Lms;
-use crate::rng::{stream, Role};
+use crate::rng::{Role, stream};
 use crate::robot::{Act, Arm};
 use crate::scenario::Setup;
 use bevy_ecs::prelude::*;
@@ -33,7 +33,10 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
         .map(|(i, o)| {
             world
                 .spawn((
-                    ObjectId { rep, index: i as u8 },
+                    ObjectId {
+                        rep,
+                        index: i as u8,
+                    },
                     ObjectName(o.name),
                     Features(o.features.clone()),
                     Affords(o.affords),
@@ -47,7 +50,13 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
             world
                 .spawn((
                     CaregiverId { rep, index },
-                    Stream(stream(setup.seed, condition.key, rep, Role::Caregiver, index)),
+                    Stream(stream(
+                        setup.seed,
+                        condition.key,
+                        rep,
+                        Role::Caregiver,
+                        index,
+                    )),
                     Mind(CaregiverMind::new(
                         setup.dictionary.len(),
                         setup.objects.len(),
@@ -65,7 +74,12 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
         .proto_words
         .iter()
         .map(|&w| Arm::Word(w))
-        .chain(Gesture::ALL.into_iter().filter(|g| condition.gestures.contains(g)).map(Arm::Gesture))
+        .chain(
+            Gesture::ALL
+                .into_iter()
+                .filter(|g| condition.gestures.contains(g))
+                .map(Arm::Gesture),
+        )
         .collect();
     let capacity = arms.len() + setup.objects.len();
     let features = setup.objects[0].features.len();
@@ -80,21 +94,36 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                         RobotId { rep, index },
                         Stream(stream(setup.seed, condition.key, rep, Role::Robot, index)),
                         Motivation::default(),
-                        Body { position: setup.robot.position, reach_radius: setup.robot.reach_radius },
+                        Body {
+                            position: setup.robot.position,
+                            reach_radius: setup.robot.reach_radius,
+                        },
                         Surroundings(objects.clone()),
                         CaredBy(caregivers[(index % setup.caregivers) as usize]),
-                        Percept { caregiver_present: false, within_reach: 0, revision: u64::MAX },
+                        Percept {
+                            caregiver_present: false,
+                            within_reach: 0,
+                            revision: u64::MAX,
+                        },
                         Sight::default(),
                     ),
                     (
                         Memory(ContextualBandit::new(arms.len(), capacity)),
                         Repertoire(arms.clone()),
                         Lexicon(WordSet::with_words(words)),
-                        Affordance(Lms::new(features, setup.needs.len(), setup.robot.affordance_rate)),
+                        Affordance(Lms::new(
+                            features,
+                            setup.needs.len(),
+                            setup.robot.affordance_rate,
+                        )),
                         Naming(Lms::new(features, utterable, setup.robot.naming_rate)),
                     ),
                     (
-                        Intent { row: 0, arm: 0, act: Act::Idle },
+                        Intent {
+                            row: 0,
+                            arm: 0,
+                            act: Act::Idle,
+                        },
                         Attempt::default(),
                         Exchange::default(),
                         Feedback::default(),
