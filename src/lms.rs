@@ -3,14 +3,20 @@
 
 use serde::{Deserialize, Serialize};
 
+/// Outputs are stored in lanes of this many, so that every update is a run of full lanes.
+const LANES: usize = 8;
+
 /// A single-layer linear network from `inputs` features to `outputs` scores.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Lms {
     inputs: usize,
     outputs: usize,
+    /// `outputs` rounded up to whole lanes; the padding outputs keep zero weights forever
+    /// (their target is 0 and so is their prediction).
+    stride: usize,
     /// Learning rate ε (unitless, > 0).
     rate: f32,
-    /// Weights, input-major: `weights[i * outputs + j]` links input i to output j, so that
+    /// Weights, input-major: `weights[i * stride + j]` links input i to output j, so that
     /// one input's contribution to every output is a contiguous run.
     weights: Vec<f32>,
 }
@@ -18,11 +24,13 @@ pub struct Lms {
 impl Lms {
     /// A network with all weights zero.
     pub fn new(inputs: usize, outputs: usize, rate: f32) -> Self {
+        let stride = outputs.next_multiple_of(LANES);
         Self {
             inputs,
             outputs,
+            stride,
             rate,
-            weights: vec![0.0; inputs * outputs],
+            weights: vec![0.0; inputs * stride],
         }
     }
 
@@ -33,39 +41,42 @@ impl Lms {
 
     /// The predicted score ŷ_j of output `j` for features `x`.
     pub fn score(&self, x: &[f32], j: usize) -> f32 {
-        self.weights
-            .iter()
-            .skip(j)
-            .step_by(self.outputs)
-            .zip(x)
-            .map(|(w, x)| w * x)
+        x.iter()
+            .take(self.inputs)
+            .enumerate()
+            .map(|(i, x)| self.weights[i * self.stride + j] * x)
             .sum()
     }
 
     /// One LMS step towards a target that is 1 on the outputs in `hot` and 0 elsewhere.
     ///
-    /// Works on blocks of outputs so that the sums for different outputs proceed side by side.
+    /// Works lane by lane so that the sums for different outputs proceed side by side.
     pub fn train_hot(&mut self, x: &[f32], hot: &[usize]) {
-        const BLOCK: usize = 16;
-        let (inputs, outputs) = (self.inputs, self.outputs);
+        let (inputs, stride) = (self.inputs, self.stride);
         let x = &x[..inputs];
-        for start in (0..outputs).step_by(BLOCK) {
-            let n = BLOCK.min(outputs - start);
-            let mut step = [0.0f32; BLOCK];
+        for start in (0..stride).step_by(LANES) {
+            let lane = |w: &[f32], i: usize| -> [f32; LANES] {
+                w[i * stride + start..][..LANES]
+                    .try_into()
+                    .expect("whole lanes")
+            };
+            let mut step = [0.0f32; LANES];
             for (i, &xi) in x.iter().enumerate() {
-                let w = &self.weights[i * outputs + start..][..n];
-                for (s, w) in step.iter_mut().zip(w) {
-                    *s += w * xi;
+                let w = lane(&self.weights, i);
+                for k in 0..LANES {
+                    step[k] += w[k] * xi;
                 }
             }
-            for (k, s) in step[..n].iter_mut().enumerate() {
-                let target = if hot.contains(&(start + k)) { 1.0 } else { 0.0 };
-                *s = self.rate * (target - *s);
+            for s in &mut step {
+                *s *= -self.rate;
+            }
+            for &j in hot.iter().filter(|&&j| (start..start + LANES).contains(&j)) {
+                step[j - start] += self.rate;
             }
             for (i, &xi) in x.iter().enumerate() {
-                let w = &mut self.weights[i * outputs + start..][..n];
-                for (w, s) in w.iter_mut().zip(&step) {
-                    *w += s * xi;
+                let w = &mut self.weights[i * stride + start..][..LANES];
+                for k in 0..LANES {
+                    w[k] += step[k] * xi;
                 }
             }
         }

@@ -82,6 +82,9 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
         )
         .collect();
     let capacity = arms.len() + setup.objects.len();
+    // Room for every noun, so that acquiring one never reallocates.
+    let mut repertoire = Vec::with_capacity(capacity);
+    repertoire.extend_from_slice(&arms);
     let features = setup.objects[0].features.len();
     let words = setup.dictionary.len();
     // Proto-words and nouns are interned first, so the naming outputs are word ids 0..utterable.
@@ -109,7 +112,7 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                     ),
                     (
                         Memory(ContextualBandit::new(arms.len(), capacity)),
-                        Repertoire(arms.clone()),
+                        Repertoire(repertoire.clone()),
                         Lexicon(WordSet::with_words(words)),
                         Affordance(Lms::new(
                             features,
