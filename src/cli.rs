@@ -2,7 +2,7 @@
 
 use crate::error::Error;
 use crate::experiment;
-use crate::report::{human_summary, summarize, write_outputs};
+use crate::report::{human_summary, prepare_output, summarize, write_outputs};
 use crate::scenario::{self, Setup};
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -118,6 +118,7 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
                 setup.reps = reps;
             }
             let dir = out.unwrap_or_else(|| PathBuf::from("runs").join(&setup.name));
+            prepare_output(&dir)?;
             let setup = Arc::new(setup);
             let total = u64::from(setup.reps)
                 * u64::from(setup.iterations)

@@ -55,6 +55,14 @@ pub enum Error {
     /// A command-line value is out of range (exit code 2).
     #[error("{0}")]
     Usage(String),
+    /// The output folder cannot be made or cleared (exit code 2: a bad `--out`).
+    #[error("cannot use {path} as the output folder: {source}")]
+    OutputFolder {
+        /// The folder.
+        path: PathBuf,
+        /// The underlying failure.
+        source: std::io::Error,
+    },
     /// Writing the results failed (exit code 1).
     #[error("cannot write {path}: {source}")]
     Output {
@@ -69,7 +77,7 @@ impl Error {
     /// The process exit code for this error: 2 for bad input, 1 for internal failures.
     pub fn exit_code(&self) -> u8 {
         match self {
-            Error::Input(_) | Error::Usage(_) => 2,
+            Error::Input(_) | Error::Usage(_) | Error::OutputFolder { .. } => 2,
             Error::Output { .. } => 1,
         }
     }

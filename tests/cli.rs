@@ -174,6 +174,43 @@ fn bad_flags() {
 }
 
 #[test]
+fn an_output_folder_that_is_a_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("taken");
+    std::fs::write(&file, "not a folder").unwrap();
+    let out = motorlex(&[
+        "run",
+        "scenarios/paper_control.ron",
+        "--out",
+        file.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = text(&out.stderr);
+    assert!(
+        stderr.contains("cannot use") && stderr.contains("as the output folder"),
+        "{stderr}"
+    );
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "not a folder");
+}
+
+#[test]
+fn a_stale_summary_is_removed_before_the_run() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("summary.json"), "{\"stale\": true}").unwrap();
+    let out = motorlex(&[
+        "run",
+        "scenarios/paper_control.ron",
+        "--reps",
+        "2",
+        "--out",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let summary = std::fs::read_to_string(dir.path().join("summary.json")).unwrap();
+    assert!(summary.contains("\"schema\": 1") && !summary.contains("stale"));
+}
+
+#[test]
 fn check_describes_the_run() {
     let out = motorlex(&["check", "scenarios/paper_vocabulary.ron"]);
     assert_eq!(out.status.code(), Some(0));

@@ -14,18 +14,24 @@ fn output_error(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
     }
 }
 
-/// Writes the results under `dir`. A `summary.json` left by an earlier run is removed first,
-/// and the new one is written last (to a temporary name, then renamed), so a folder with a
-/// `summary.json` always holds a complete run.
-pub fn write_outputs(dir: &Path, summary: &Summary, curves: &Curves) -> Result<(), Error> {
-    fs::create_dir_all(dir).map_err(output_error(dir))?;
-    let final_path = dir.join("summary.json");
-    match fs::remove_file(&final_path) {
-        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
-            return Err(output_error(&final_path)(e));
-        }
-        _ => {}
+/// Makes `dir` ready before a run: created if needed, and any `summary.json` of an earlier run
+/// removed, so that the folder never claims a run that is not (yet) there.
+pub fn prepare_output(dir: &Path) -> Result<(), Error> {
+    let folder_error = |source| Error::OutputFolder {
+        path: dir.to_owned(),
+        source,
+    };
+    fs::create_dir_all(dir).map_err(folder_error)?;
+    match fs::remove_file(dir.join("summary.json")) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(folder_error(e)),
+        _ => Ok(()),
     }
+}
+
+/// Writes the results into `dir` (see [`prepare_output`]); `summary.json` comes last, written
+/// to a temporary name and then renamed, so a folder with a `summary.json` holds a whole run.
+pub fn write_outputs(dir: &Path, summary: &Summary, curves: &Curves) -> Result<(), Error> {
+    let final_path = dir.join("summary.json");
 
     let mut csv = String::from("condition,iteration,reward_ma_mean,reward_ma_sd\n");
     for (name, curve) in curves.names.iter().zip(&curves.curves) {

@@ -5,6 +5,6 @@ mod plot;
 mod summary;
 mod text;
 
-pub use files::write_outputs;
+pub use files::{prepare_output, write_outputs};
 pub use summary::{ConditionSummary, Curves, Dist, PhaseSummary, Summary, TestSummary, summarize};
 pub use text::human_summary;

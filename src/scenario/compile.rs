@@ -1,115 +1,12 @@
 //! Validation of a parsed [`Scenario`] into the [`Setup`] that worlds are built from.
 
 use super::locate::Step::{self, Field, Index};
+use super::setup::{CaregiverParams, ConditionSetup, ObjectSetup, RobotParams, Setup};
 use super::{Presence, Scenario};
 use crate::caregiver::{Phrasebook, PresenceChange, PresenceSchedule};
-use crate::lexicon::{Dictionary, Gesture, WordId, WordKind};
+use crate::lexicon::{Dictionary, Gesture, WordKind};
 use crate::rng::name_key;
 use glam::Vec3;
-use serde::Serialize;
-
-/// A validated scenario, shared read-only by every world of a run.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Setup {
-    /// Experiment name.
-    pub name: String,
-    /// Free text.
-    pub description: String,
-    /// Master seed.
-    pub seed: u64,
-    /// Repetitions per condition (>= 1).
-    pub reps: u32,
-    /// Iterations per robot (>= 1).
-    pub iterations: u32,
-    /// Moving-average window (1..=iterations).
-    pub window: u32,
-    /// Need names, by index.
-    pub needs: Vec<String>,
-    /// Every word of the scenario.
-    pub dictionary: Dictionary,
-    /// The proto-words' ids, in file order.
-    pub proto_words: Vec<WordId>,
-    /// The verb of each gesture, indexed by `Gesture as usize`.
-    pub verbs: [WordId; 4],
-    /// The objects, by index.
-    pub objects: Vec<ObjectSetup>,
-    /// Robots per repetition.
-    pub robots: u32,
-    /// Caregivers per repetition.
-    pub caregivers: u32,
-    /// Robot parameters.
-    pub robot: RobotParams,
-    /// Caregiver parameters.
-    pub caregiver: CaregiverParams,
-    /// The conditions, in file order.
-    pub conditions: Vec<ConditionSetup>,
-}
-
-/// An object's fixed description.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct ObjectSetup {
-    /// Its name as a word.
-    pub name: WordId,
-    /// Index of the need it satisfies.
-    pub affords: u8,
-    /// Visual features.
-    pub features: Vec<f32>,
-    /// Position in the robot's frame, metres.
-    pub position: Vec3,
-}
-
-/// Robot parameters (see [`super::Robot`] for meanings and units).
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct RobotParams {
-    /// Shoulder position, metres.
-    pub position: Vec3,
-    /// Reach radius, metres.
-    pub reach_radius: f32,
-    /// Bandit h (>= 1).
-    pub h: f32,
-    /// Exploration probability.
-    pub epsilon: f32,
-    /// Initial Q range [min, max).
-    pub initial_q: (f32, f32),
-    /// Q of a new word.
-    pub new_word_q: f32,
-    /// Reward on success.
-    pub reward_success: f32,
-    /// Reward on failure.
-    pub reward_failure: f32,
-    /// Whether heard names inherit the credit of what obtained the object.
-    pub name_credit: bool,
-    /// Affordance perceptron rate.
-    pub affordance_rate: f32,
-    /// Naming perceptron rate.
-    pub naming_rate: f32,
-}
-
-/// Caregiver parameters.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct CaregiverParams {
-    /// Bandit h (>= 1).
-    pub h: f32,
-    /// Prior for a gesture's referent.
-    pub gesture_prior: f32,
-    /// Whether real names are understood.
-    pub understands_names: bool,
-    /// Labels of every (gesture, object).
-    pub phrases: Phrasebook,
-}
-
-/// One condition, validated.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct ConditionSetup {
-    /// Name in the outputs.
-    pub name: String,
-    /// Stream key derived from the name: a condition keeps its random streams across files.
-    pub key: u64,
-    /// Gestures available besides speech.
-    pub gestures: Vec<Gesture>,
-    /// The caregiver's presence over the run.
-    pub presence: PresenceSchedule,
-}
 
 type Problems = Vec<(Vec<Step<'static>>, String)>;
 

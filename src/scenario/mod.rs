@@ -5,8 +5,9 @@
 
 mod compile;
 pub mod locate;
+mod setup;
 
-pub use compile::{CaregiverParams, ConditionSetup, ObjectSetup, RobotParams, Setup};
+pub use setup::{CaregiverParams, ConditionSetup, ObjectSetup, RobotParams, Setup};
 
 use crate::error::{Diagnostics, Located};
 use crate::lexicon::Gesture;

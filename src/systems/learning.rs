@@ -1,5 +1,6 @@
 //! Outcome and learning stages of the robot, and the metrics record.
 
+use crate::lexicon::WordKind;
 use crate::robot::{Act, acquire, credit_name};
 use crate::world::{
     Affordance, Affords, Attempt, Exchange, Feedback, History, Intent, Lexicon, Memory, Motivation,
@@ -45,8 +46,8 @@ pub fn settle(
 }
 
 /// Learns from the iteration (Algorithm 1): the Q update; on success the affordance of the
-/// object obtained and the word that obtained it; every name heard (after a success, or in a
-/// gesture's label) grounds a noun, and a label grounds its verb.
+/// object obtained and the word that obtained it; every name heard (after a success, or in the
+/// words of a gesture's label) grounds a noun, and a label's verb is grounded too.
 pub fn learn(
     rules: Res<Rules>,
     mut robots: Query<(
@@ -92,13 +93,23 @@ pub fn learn(
                 .0
                 .train_one_hot(sight.of(object), usize::from(need));
         }
-        if let Some((gesture, _)) = exchange.label {
-            lexicon.0.insert(setup.verbs[gesture as usize]);
-        }
-        let label = exchange
+        // Audition: the label's words; joint attention grounds its verb in the gesture just
+        // made and its noun in the object attended to.
+        let phrase = exchange
             .label
-            .map(|(_, o)| o)
-            .filter(|&o| Some(o) != exchange.name_heard);
+            .map_or(&[][..], |(g, o)| setup.caregiver.phrases.label(g, o));
+        let mut label = None;
+        for &word in phrase {
+            match setup.dictionary.kind(word) {
+                WordKind::Verb(_) => {
+                    lexicon.0.insert(word);
+                }
+                WordKind::Noun(object) if Some(object) != exchange.name_heard => {
+                    label = Some(object)
+                }
+                _ => {}
+            }
+        }
         for object in [exchange.name_heard, label].into_iter().flatten() {
             let name = setup.objects[usize::from(object)].name;
             let name_arm = acquire(
