@@ -127,7 +127,7 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
             let bar = if std::io::stderr().is_terminal() && total >= 1_000_000 {
                 let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
                 if let Ok(style) = ProgressStyle::with_template(
-                    "{bar:40} {percent}% {human_pos}/{human_len} robot-iterations, {per_sec}, {eta} left",
+                    "{bar:40} {percent}% {human_pos}/{human_len} robot-iterations, {eta} left",
                 ) {
                     bar.set_style(style);
                 }

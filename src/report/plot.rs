@@ -33,6 +33,8 @@ pub fn reward_figure(summary: &Summary, curves: &Curves) -> String {
             chart
                 .configure_mesh()
                 .x_desc("iteration")
+                .x_label_formatter(&|x| format!("{x:.0}"))
+                .y_label_formatter(&|y| format!("{:.1}", y + 0.0))
                 .y_desc("reward (moving average)")
                 .draw()?;
             for (k, (name, curve)) in curves.names.iter().zip(&curves.curves).enumerate() {
