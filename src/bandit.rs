@@ -85,6 +85,11 @@ impl QTable {
         &mut self.values[start..start + self.arms]
     }
 
+    /// Makes room for `rows` more rows without reallocating.
+    pub fn reserve_rows(&mut self, rows: usize) {
+        self.values.reserve_exact(rows * self.capacity);
+    }
+
     /// Appends a row whose values all start at zero; returns its index.
     pub fn push_row(&mut self) -> usize {
         self.values.resize(self.values.len() + self.capacity, 0.0);
@@ -158,6 +163,12 @@ impl ContextualBandit {
             contexts: Vec::new(),
             table: QTable::new(arms, capacity),
         }
+    }
+
+    /// Makes room for `contexts` more contexts without reallocating.
+    pub fn reserve(&mut self, contexts: usize) {
+        self.contexts.reserve_exact(contexts);
+        self.table.reserve_rows(contexts);
     }
 
     /// The known contexts, in the order they were met.

@@ -9,13 +9,32 @@ use crate::bandit::Context;
 use crate::lexicon::WordKind;
 use crate::robot::Arm;
 use crate::scenario::Setup;
-use crate::world::{self, History, Lexicon, Memory, Repertoire, RobotId, Step};
+use crate::world::{self, History, Lexicon, Memory, Repertoire, RobotId, Step, Threading};
 use bevy_ecs::prelude::*;
 use rayon::prelude::*;
 use std::sync::Arc;
 
 /// Most repetitions in one world.
 const MAX_BATCH: u32 = 128;
+
+/// Fewest robots in a world for its per-robot systems to run in parallel: below this, the
+/// parallelism across worlds (repetitions) is the cheaper one.
+pub const PARALLEL_ROBOTS: u64 = 4096;
+
+/// Sizes the compute task pool that large worlds spread their robots over (`threads`, 0 for
+/// all cores). The pool lives for the process: a later call keeps the first size, which
+/// changes no result.
+fn init_task_pool(threads: usize) {
+    bevy_tasks::ComputeTaskPool::get_or_init(|| {
+        let builder = bevy_tasks::TaskPoolBuilder::new();
+        let builder = if threads > 0 {
+            builder.num_threads(threads)
+        } else {
+            builder
+        };
+        builder.thread_name("motorlex".into()).build()
+    });
+}
 
 /// A robot's Q-table as it ended: its arms and one row per context.
 #[derive(Clone, Debug, PartialEq)]
@@ -37,8 +56,8 @@ pub struct RobotResult {
     pub nouns: u32,
     /// Grounded verbs acquired.
     pub verbs: u32,
-    /// Its final Q-table.
-    pub table: QTableDump,
+    /// Its final Q-table, kept for robot 0 of repetition 0 only (the one reports show).
+    pub table: Option<QTableDump>,
 }
 
 /// Runs repetitions `reps` of condition `condition` in one world; returns its robots' results.
@@ -53,6 +72,9 @@ pub fn run_batch(
     for rep in reps {
         robots += world::spawn_rep(&mut world, rep).len() as u64;
     }
+    world::reserve_histories(&mut world);
+    let threads = bevy_tasks::ComputeTaskPool::try_get().map_or(1, |pool| pool.thread_num());
+    world.resource_mut::<Threading>().parallel = robots >= PARALLEL_ROBOTS && threads > 1;
     let mut schedule = world::schedule();
     for _ in 0..setup.iterations {
         schedule.run(&mut world);
@@ -61,12 +83,13 @@ pub fn run_batch(
     collect(setup, &mut world)
 }
 
-/// The results of every robot in `world`, in (rep, index) order.
+/// The results of every robot in `world`, in (rep, index) order; the robots' histories are
+/// moved out of the world.
 pub fn collect(setup: &Setup, world: &mut World) -> Vec<RobotResult> {
     let mut results: Vec<RobotResult> = world
-        .query::<(&RobotId, &History, &Lexicon, &Memory, &Repertoire)>()
-        .iter(world)
-        .map(|(id, history, lexicon, memory, repertoire)| {
+        .query::<(&RobotId, &mut History, &Lexicon, &Memory, &Repertoire)>()
+        .iter_mut(world)
+        .map(|(id, mut history, lexicon, memory, repertoire)| {
             let count = |f: fn(WordKind) -> bool| {
                 lexicon
                     .0
@@ -75,12 +98,13 @@ pub fn collect(setup: &Setup, world: &mut World) -> Vec<RobotResult> {
                     .count() as u32
             };
             let table = memory.0.table();
+            let first = *id == RobotId { rep: 0, index: 0 };
             RobotResult {
                 id: *id,
-                steps: history.0.clone(),
+                steps: std::mem::take(&mut history.0),
                 nouns: count(|k| matches!(k, WordKind::Noun(_))),
                 verbs: count(|k| matches!(k, WordKind::Verb(_))),
-                table: QTableDump {
+                table: first.then(|| QTableDump {
                     arms: repertoire.0.clone(),
                     rows: memory
                         .0
@@ -89,7 +113,7 @@ pub fn collect(setup: &Setup, world: &mut World) -> Vec<RobotResult> {
                         .enumerate()
                         .map(|(i, &c)| (c, table.row(i).to_vec()))
                         .collect(),
-                },
+                }),
             }
         })
         .collect();
@@ -106,6 +130,7 @@ pub fn run(
     threads: usize,
     tick: &(dyn Fn(u64) + Sync),
 ) -> Result<Vec<Vec<RobotResult>>, rayon::ThreadPoolBuildError> {
+    init_task_pool(threads);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()?;

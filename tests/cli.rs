@@ -324,3 +324,46 @@ fn flags_override_the_file() {
         (Some(9), Some(3))
     );
 }
+
+#[test]
+fn a_large_world_is_identical_across_thread_counts() {
+    // 5,000 robots in one world: past the size where per-robot systems run in parallel.
+    assert!(5_000 >= motorlex::experiment::PARALLEL_ROBOTS);
+    let dir = tempfile::tempdir().unwrap();
+    let src = std::fs::read_to_string("scenarios/population_100k.ron")
+        .unwrap()
+        .replace(
+            "robots: 100000, caregivers: 10000",
+            "robots: 5000, caregivers: 500",
+        )
+        .replace("iterations: 300,", "iterations: 100,")
+        .replace("window: 50,", "window: 20,");
+    let scenario = dir.path().join("population_5k.ron");
+    std::fs::write(&scenario, src).unwrap();
+    let mut summaries = Vec::new();
+    for threads in ["1", "2"] {
+        let out = dir.path().join(threads);
+        let run = motorlex(&[
+            "run",
+            scenario.to_str().unwrap(),
+            "--threads",
+            threads,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(run.status.code(), Some(0), "{}", text(&run.stderr));
+        summaries.push(std::fs::read(out.join("summary.json")).unwrap());
+    }
+    assert_eq!(
+        summaries[0], summaries[1],
+        "summary.json differs by thread count"
+    );
+    let summary: serde_json::Value = serde_json::from_slice(&summaries[0]).unwrap();
+    assert_eq!(
+        summary["conditions"][0]["vocabulary"]["total"]["per_rep"]
+            .as_array()
+            .unwrap()
+            .len(),
+        5000
+    );
+}

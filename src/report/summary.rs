@@ -280,14 +280,15 @@ pub fn summarize(setup: &Setup, reps: u32, results: &[Vec<RobotResult>]) -> (Sum
             rep: first.map_or(0, |r| r.id.rep),
             robot: first.map_or(0, |r| r.id.index),
             contexts: first
-                .map(|r| {
-                    r.table
+                .and_then(|r| r.table.as_ref())
+                .map(|table| {
+                    table
                         .rows
                         .iter()
                         .map(|(context, values)| ContextRow {
                             label: context_label(setup, context.bits),
                             values: OrderedMap(
-                                r.table
+                                table
                                     .arms
                                     .iter()
                                     .zip(values)

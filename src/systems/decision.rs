@@ -3,6 +3,7 @@
 use crate::robot::{Act, Arm, aim, context_of};
 use crate::world::{
     Affordance, Attempt, Intent, Memory, Motivation, Percept, Repertoire, Rules, Sight, Stream,
+    Threading,
 };
 use bevy_ecs::prelude::*;
 use rand::RngExt;
@@ -11,6 +12,7 @@ use rand::RngExt;
 /// its words and gestures; a gesture is aimed by the affordance perceptron.
 pub fn decide(
     rules: Res<Rules>,
+    threading: Res<Threading>,
     mut robots: Query<(
         &Motivation,
         &Percept,
@@ -26,11 +28,18 @@ pub fn decide(
     let (needs, count) = (setup.needs.len(), setup.objects.len());
     let (low, high) = setup.robot.initial_q;
     let epsilon = setup.robot.epsilon;
-    for (motivation, percept, sight, repertoire, affordance, mut memory, mut rng, mut intent) in
-        &mut robots
-    {
+    each!(threading, robots, |(
+        motivation,
+        percept,
+        sight,
+        repertoire,
+        affordance,
+        mut memory,
+        mut rng,
+        mut intent,
+    )| {
         let Some(need) = motivation.active else {
-            continue;
+            return;
         };
         let context = context_of(
             need,
@@ -62,13 +71,13 @@ pub fn decide(
             arm: arm as u16,
             act,
         };
-    }
+    });
 }
 
 /// Carries out gestures: a target out of reach defeats a gesture that needs reach; a take
 /// within reach brings the object to the robot.
-pub fn act(mut robots: Query<(&Intent, &Percept, &mut Attempt)>) {
-    for (intent, percept, mut attempt) in &mut robots {
+pub fn act(threading: Res<Threading>, mut robots: Query<(&Intent, &Percept, &mut Attempt)>) {
+    each!(threading, robots, |(intent, percept, mut attempt)| {
         *attempt = match intent.act {
             Act::Gesture(gesture, target) => {
                 let reached = !gesture.needs_reach() || percept.within_reach & (1 << target) != 0;
@@ -80,5 +89,5 @@ pub fn act(mut robots: Query<(&Intent, &Percept, &mut Attempt)>) {
                 taken: None,
             },
         };
-    }
+    });
 }

@@ -4,7 +4,7 @@ use crate::lexicon::WordKind;
 use crate::robot::{Act, acquire, credit_name};
 use crate::world::{
     Affordance, Affords, Attempt, Exchange, Feedback, History, Intent, Lexicon, Memory, Motivation,
-    Naming, Repertoire, Rules, Sight, Step, Surroundings,
+    Naming, Repertoire, Rules, Sight, Step, Surroundings, Threading,
 };
 use bevy_ecs::prelude::*;
 
@@ -12,6 +12,7 @@ use bevy_ecs::prelude::*;
 /// need, and the reward.
 pub fn settle(
     rules: Res<Rules>,
+    threading: Res<Threading>,
     objects: Query<&Affords>,
     mut robots: Query<(
         &Motivation,
@@ -22,7 +23,13 @@ pub fn settle(
     )>,
 ) {
     let params = &rules.setup.robot;
-    for (motivation, surroundings, attempt, exchange, mut feedback) in &mut robots {
+    each!(threading, robots, |(
+        motivation,
+        surroundings,
+        attempt,
+        exchange,
+        mut feedback,
+    )| {
         let obtained = exchange.given.or(attempt.taken);
         let satisfied = match (obtained, motivation.active) {
             (Some(o), Some(need)) => surroundings
@@ -42,7 +49,7 @@ pub fn settle(
             reward,
             satisfied,
         };
-    }
+    });
 }
 
 /// Learns from the iteration (Algorithm 1): the Q update; on success the affordance of the
@@ -50,6 +57,7 @@ pub fn settle(
 /// words of a gesture's label) grounds a noun, and a label's verb is grounded too.
 pub fn learn(
     rules: Res<Rules>,
+    threading: Res<Threading>,
     mut robots: Query<(
         &Motivation,
         &Intent,
@@ -65,7 +73,7 @@ pub fn learn(
 ) {
     let setup = &rules.setup;
     let params = &setup.robot;
-    for (
+    each!(threading, robots, |(
         motivation,
         intent,
         exchange,
@@ -76,10 +84,9 @@ pub fn learn(
         mut lexicon,
         mut affordance,
         mut naming,
-    ) in &mut robots
-    {
+    )| {
         let (Some(need), Act::Say(_) | Act::Gesture(..)) = (motivation.active, intent.act) else {
-            continue;
+            return;
         };
         let (row, arm) = (usize::from(intent.row), usize::from(intent.arm));
         memory.0.update(row, arm, feedback.reward, params.h);
@@ -135,12 +142,20 @@ pub fn learn(
         if let (Some(object), Some(word)) = (obtained.filter(|&o| !named(o)), said) {
             naming.0.train_one_hot(sight.of(object), word);
         }
-    }
+    });
 }
 
 /// Records each robot's iteration.
-pub fn record(mut robots: Query<(&Motivation, &Intent, &Feedback, &mut History)>) {
-    for (motivation, intent, feedback, mut history) in &mut robots {
+pub fn record(
+    threading: Res<Threading>,
+    mut robots: Query<(&Motivation, &Intent, &Feedback, &mut History)>,
+) {
+    each!(threading, robots, |(
+        motivation,
+        intent,
+        feedback,
+        mut history,
+    )| {
         if let (Some(need), Act::Say(_) | Act::Gesture(..)) = (motivation.active, intent.act) {
             history.0.push(Step {
                 need,
@@ -148,5 +163,5 @@ pub fn record(mut robots: Query<(&Motivation, &Intent, &Feedback, &mut History)>
                 reward: feedback.reward,
             });
         }
-    }
+    });
 }

@@ -3,6 +3,19 @@
 // ECS queries name their components in one tuple; splitting them into aliases hides them.
 #![allow(clippy::type_complexity)]
 
+/// Runs `$body` on every item of `$query`: over the compute task pool when the world is large
+/// (see [`crate::world::Threading`]), in order otherwise. `$body` may touch only its own
+/// entity's components (and read others), so the result is the same either way.
+macro_rules! each {
+    ($threading:expr, $query:expr, $body:expr) => {
+        if $threading.parallel {
+            $query.par_iter_mut().for_each($body)
+        } else {
+            $query.iter_mut().for_each($body)
+        }
+    };
+}
+
 mod caregiver;
 mod decision;
 mod learning;

@@ -2,18 +2,26 @@
 
 use crate::world::{
     Body, CaredBy, Features, Percept, Position, Presence, SceneRevision, Sight, Surroundings,
+    Threading,
 };
 use bevy_ecs::prelude::*;
 
 /// Sees whether the caregiver is present and, when the scene has changed, which objects are
 /// within reach of the body and what they look like.
 pub fn perceive(
+    threading: Res<Threading>,
     revision: Res<SceneRevision>,
     caregivers: Query<&Presence>,
     objects: Query<(&Position, &Features)>,
     mut robots: Query<(&CaredBy, &Body, &Surroundings, &mut Percept, &mut Sight)>,
 ) {
-    for (cared_by, body, surroundings, mut percept, mut sight) in &mut robots {
+    each!(threading, robots, |(
+        cared_by,
+        body,
+        surroundings,
+        mut percept,
+        mut sight,
+    )| {
         let present = caregivers.get(cared_by.0).is_ok_and(|p| p.present);
         if percept.caregiver_present != present {
             percept.caregiver_present = present;
@@ -35,5 +43,5 @@ pub fn perceive(
             percept.within_reach = mask;
             percept.revision = revision.0;
         }
-    }
+    });
 }

@@ -246,6 +246,14 @@ pub struct Clock(pub u32);
 #[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct SceneRevision(pub u64);
 
+/// Whether per-robot systems spread their robots over the compute task pool; set when the
+/// world is large enough for that to pay (results are the same either way).
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Threading {
+    /// Run per-robot systems in parallel.
+    pub parallel: bool,
+}
+
 /// The validated scenario and the condition this world plays.
 #[derive(Resource, Clone, Debug)]
 pub struct Rules {

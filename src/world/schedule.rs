@@ -2,7 +2,7 @@
 
 use crate::systems;
 use bevy_ecs::prelude::*;
-use bevy_ecs::schedule::ScheduleLabel;
+use bevy_ecs::schedule::{ScheduleLabel, SingleThreadedExecutor};
 
 /// The label of the per-iteration schedule.
 #[derive(ScheduleLabel, Clone, Debug, PartialEq, Eq, Hash)]
@@ -32,6 +32,8 @@ pub enum Stage {
 /// Builds the schedule: every system in its stage, the stages chained.
 pub fn schedule() -> Schedule {
     let mut schedule = Schedule::new(Tick);
+    // Stages run one after another; the parallelism is inside the per-robot systems.
+    schedule.set_executor(SingleThreadedExecutor::new());
     schedule.configure_sets(
         (
             Stage::Motivation,

@@ -11,12 +11,23 @@ use crate::scenario::Setup;
 use bevy_ecs::prelude::*;
 use std::sync::Arc;
 
+/// Gives every robot's history room for the whole run. Done after spawning, so that the
+/// histories, written once per iteration, lie apart from the data the robots use every
+/// iteration, which then packs closely in memory.
+pub fn reserve_histories(world: &mut World) {
+    let iterations = world.resource::<Rules>().setup.iterations as usize;
+    for mut history in world.query::<&mut History>().iter_mut(world) {
+        history.0.reserve_exact(iterations);
+    }
+}
+
 /// An empty world playing condition `condition` of `setup`, with its resources.
 pub fn new_world(setup: Arc<Setup>, condition: usize) -> World {
     let mut world = World::new();
     world.insert_resource(Rules { setup, condition });
     world.insert_resource(Clock::default());
     world.insert_resource(SceneRevision::default());
+    world.insert_resource(Threading::default());
     world
 }
 
@@ -82,6 +93,9 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
         )
         .collect();
     let capacity = arms.len() + setup.objects.len();
+    // Room for a context per need with and without the caregiver: the usual number.
+    let mut memory = ContextualBandit::new(arms.len(), capacity);
+    memory.reserve(2 * setup.needs.len());
     // Room for every noun, so that acquiring one never reallocates.
     let mut repertoire = Vec::with_capacity(capacity);
     repertoire.extend_from_slice(&arms);
@@ -111,7 +125,7 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                         Sight::default(),
                     ),
                     (
-                        Memory(ContextualBandit::new(arms.len(), capacity)),
+                        Memory(memory.clone()),
                         Repertoire(repertoire.clone()),
                         Lexicon(WordSet::with_words(words)),
                         Affordance(Lms::new(
@@ -130,7 +144,7 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                         Attempt::default(),
                         Exchange::default(),
                         Feedback::default(),
-                        History(Vec::with_capacity(setup.iterations as usize)),
+                        History::default(),
                     ),
                 ))
                 .id();
