@@ -7,6 +7,7 @@ use crate::bandit::QTable;
 use crate::lexicon::{Gesture, WordId};
 use rand::Rng;
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 
 /// What the caregiver perceived of a robot's turn: the key of its bandit.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -69,6 +70,38 @@ impl CaregiverMind {
     /// The caregiver's values for `stimulus`, one per object.
     pub fn values(&self, stimulus: Stimulus) -> &[f32] {
         self.table.row(self.row(stimulus))
+    }
+}
+
+/// A caregiver's memory: one mind for all its robots, or one per robot (made when first met).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum CaregiverMemory {
+    /// One mind shared by every robot attended.
+    Shared(CaregiverMind),
+    /// A mind per robot, keyed by the robot's index in its repetition.
+    PerRobot(BTreeMap<u32, CaregiverMind>),
+}
+
+impl CaregiverMemory {
+    /// The mind that answers robot `robot`; a per-robot memory makes it with `fresh` the
+    /// first time it meets the robot.
+    pub fn for_robot(
+        &mut self,
+        robot: u32,
+        fresh: impl FnOnce() -> CaregiverMind,
+    ) -> &mut CaregiverMind {
+        match self {
+            CaregiverMemory::Shared(mind) => mind,
+            CaregiverMemory::PerRobot(minds) => minds.entry(robot).or_insert_with(fresh),
+        }
+    }
+
+    /// The mind that answers robot `robot`, if there is one yet.
+    pub fn existing(&mut self, robot: u32) -> Option<&mut CaregiverMind> {
+        match self {
+            CaregiverMemory::Shared(mind) => Some(mind),
+            CaregiverMemory::PerRobot(minds) => minds.get_mut(&robot),
+        }
     }
 }
 

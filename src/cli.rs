@@ -146,9 +146,9 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
                     })?;
             let elapsed = started.elapsed();
             bar.finish_and_clear();
-            let (summary, curves) = summarize(&setup, setup.reps, &results);
-            write_outputs(&dir, &summary, &curves)?;
-            print!("{}", human_summary(&summary));
+            let report = summarize(&setup, setup.reps, &results);
+            write_outputs(&dir, &report)?;
+            print!("{}", human_summary(&report.summary));
             println!(
                 "\n{total} robot-iterations in {:.3} s ({:.1} M/s); results in {}",
                 elapsed.as_secs_f64(),

@@ -9,7 +9,10 @@ use crate::bandit::Context;
 use crate::lexicon::WordKind;
 use crate::robot::Arm;
 use crate::scenario::Setup;
-use crate::world::{self, History, Lexicon, Memory, Repertoire, RobotId, Step, Threading};
+use crate::world::{
+    self, Attention, CaregiverId, Clock, History, Lexicon, Memory, Repertoire, RobotId, Step,
+    Threading, Waits,
+};
 use bevy_ecs::prelude::*;
 use rayon::prelude::*;
 use std::sync::Arc;
@@ -56,17 +59,50 @@ pub struct RobotResult {
     pub nouns: u32,
     /// Grounded verbs acquired.
     pub verbs: u32,
+    /// Steps spent waiting for a busy caregiver.
+    pub waits: u32,
+    /// The grounded words acquired (nouns and verbs), in id order.
+    pub words: Vec<crate::lexicon::WordId>,
     /// Its final Q-table, kept for robot 0 of repetition 0 only (the one reports show).
     pub table: Option<QTableDump>,
 }
 
-/// Runs repetitions `reps` of condition `condition` in one world; returns its robots' results.
+/// What one caregiver of one repetition did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CaregiverLoad {
+    /// Its identity.
+    pub id: CaregiverId,
+    /// Requests it answered.
+    pub served: u64,
+    /// Most requests it answered in one step.
+    pub peak: u32,
+    /// Steps its world ran.
+    pub steps: u32,
+}
+
+/// What a world of repetitions leaves behind.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Batch {
+    /// Every robot, in (rep, index) order.
+    pub robots: Vec<RobotResult>,
+    /// Every caregiver, in (rep, index) order.
+    pub caregivers: Vec<CaregiverLoad>,
+}
+
+impl Batch {
+    fn extend(&mut self, other: Batch) {
+        self.robots.extend(other.robots);
+        self.caregivers.extend(other.caregivers);
+    }
+}
+
+/// Runs repetitions `reps` of condition `condition` in one world.
 pub fn run_batch(
     setup: &Arc<Setup>,
     condition: usize,
     reps: std::ops::Range<u32>,
     tick: &(dyn Fn(u64) + Sync),
-) -> Vec<RobotResult> {
+) -> Batch {
     let mut world = world::new_world(setup.clone(), condition);
     let mut robots = 0u64;
     for rep in reps {
@@ -76,20 +112,61 @@ pub fn run_batch(
     let threads = bevy_tasks::ComputeTaskPool::try_get().map_or(1, |pool| pool.thread_num());
     world.resource_mut::<Threading>().parallel = robots >= PARALLEL_ROBOTS && threads > 1;
     let mut schedule = world::schedule();
-    for _ in 0..setup.iterations {
-        schedule.run(&mut world);
-        tick(robots);
+    let iterations = u64::from(setup.iterations);
+    if setup.capacity == 0 {
+        // Nobody waits: every step is one iteration of every robot.
+        for _ in 0..iterations {
+            schedule.run(&mut world);
+            tick(robots);
+        }
+    } else {
+        // Steps go on until every robot has had all its iterations; each step a present
+        // caregiver answers at least one robot, so this ends.
+        let mut histories = world.query::<&History>();
+        let mut done = 0;
+        while done < robots * iterations {
+            schedule.run(&mut world);
+            let now: u64 = histories.iter(&world).map(|h| h.0.len() as u64).sum();
+            tick(now - done);
+            done = now;
+        }
     }
     collect(setup, &mut world)
 }
 
-/// The results of every robot in `world`, in (rep, index) order; the robots' histories are
-/// moved out of the world.
-pub fn collect(setup: &Setup, world: &mut World) -> Vec<RobotResult> {
+/// The results of every robot and caregiver in `world`, each in (rep, index) order; the
+/// robots' histories are moved out of the world.
+pub fn collect(setup: &Setup, world: &mut World) -> Batch {
+    let steps = world.resource::<Clock>().0;
+    let mut caregivers: Vec<CaregiverLoad> = world
+        .query::<(&CaregiverId, &Attention)>()
+        .iter(world)
+        .map(|(id, attention)| CaregiverLoad {
+            id: *id,
+            served: attention.served,
+            peak: attention.peak,
+            steps,
+        })
+        .collect();
+    caregivers.sort_by_key(|c| c.id);
+    Batch {
+        robots: collect_robots(setup, world),
+        caregivers,
+    }
+}
+
+fn collect_robots(setup: &Setup, world: &mut World) -> Vec<RobotResult> {
     let mut results: Vec<RobotResult> = world
-        .query::<(&RobotId, &mut History, &Lexicon, &Memory, &Repertoire)>()
+        .query::<(
+            &RobotId,
+            &mut History,
+            &Waits,
+            &Lexicon,
+            &Memory,
+            &Repertoire,
+        )>()
         .iter_mut(world)
-        .map(|(id, mut history, lexicon, memory, repertoire)| {
+        .map(|(id, mut history, waits, lexicon, memory, repertoire)| {
             let count = |f: fn(WordKind) -> bool| {
                 lexicon
                     .0
@@ -104,6 +181,8 @@ pub fn collect(setup: &Setup, world: &mut World) -> Vec<RobotResult> {
                 steps: std::mem::take(&mut history.0),
                 nouns: count(|k| matches!(k, WordKind::Noun(_))),
                 verbs: count(|k| matches!(k, WordKind::Verb(_))),
+                waits: waits.0,
+                words: lexicon.0.iter().collect(),
                 table: first.then(|| QTableDump {
                     arms: repertoire.0.clone(),
                     rows: memory
@@ -129,7 +208,7 @@ pub fn run(
     reps: u32,
     threads: usize,
     tick: &(dyn Fn(u64) + Sync),
-) -> Result<Vec<Vec<RobotResult>>, rayon::ThreadPoolBuildError> {
+) -> Result<Vec<Batch>, rayon::ThreadPoolBuildError> {
     init_task_pool(threads);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -143,14 +222,14 @@ pub fn run(
                 .map(move |start| (c, start..(start + batch).min(reps)))
         })
         .collect();
-    let batches: Vec<(usize, Vec<RobotResult>)> = pool.install(|| {
+    let batches: Vec<(usize, Batch)> = pool.install(|| {
         jobs.into_par_iter()
             .map(|(c, range)| (c, run_batch(setup, c, range, tick)))
             .collect()
     });
-    let mut per_condition = vec![Vec::new(); setup.conditions.len()];
-    for (c, results) in batches {
-        per_condition[c].extend(results);
+    let mut per_condition = vec![Batch::default(); setup.conditions.len()];
+    for (c, batch) in batches {
+        per_condition[c].extend(batch);
     }
     Ok(per_condition)
 }

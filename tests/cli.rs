@@ -328,7 +328,7 @@ fn flags_override_the_file() {
 #[test]
 fn a_large_world_is_identical_across_thread_counts() {
     // 5,000 robots in one world: past the size where per-robot systems run in parallel.
-    assert!(5_000 >= motorlex::experiment::PARALLEL_ROBOTS);
+    const { assert!(5_000 >= motorlex::experiment::PARALLEL_ROBOTS) };
     let dir = tempfile::tempdir().unwrap();
     let src = std::fs::read_to_string("scenarios/population_100k.ron")
         .unwrap()

@@ -10,7 +10,7 @@ use std::sync::Arc;
 fn run(file: &str) -> Summary {
     let setup = Arc::new(scenario::load(Path::new(file)).expect("bundled scenarios are valid"));
     let results = experiment::run(&setup, setup.reps, 2, &|_| ()).unwrap();
-    summarize(&setup, setup.reps, &results).0
+    summarize(&setup, setup.reps, &results).summary
 }
 
 fn condition<'a>(summary: &'a Summary, name: &str) -> &'a ConditionSummary {

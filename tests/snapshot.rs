@@ -22,12 +22,12 @@ fn world_state_after_100_iterations_of_paper_motor() {
         tick.run(&mut world);
     }
     let state = snapshot(&mut world);
-    // RobotState captures 18 components; the robot's 19th, its Needs list, follows from NeedOf.
+    // RobotState captures 19 components; the robot's 20th, its Needs list, follows from NeedOf.
     // A component added to robots must be added to the state too.
     let components = world.inspect_entity(robots[0]).unwrap().count();
     assert_eq!(
         components,
-        18 + 1,
+        19 + 1,
         "a robot component is missing from the snapshot"
     );
     assert_eq!(
@@ -50,10 +50,12 @@ fn a_repetition_does_not_depend_on_its_batch() {
     let together = run_batch(&setup, 0, 0..4, &|_| ());
     for rep in 0..4 {
         let alone = run_batch(&setup, 0, rep..rep + 1, &|_| ());
-        assert_eq!(alone[0], together[rep as usize], "rep {rep}");
+        let r = rep as usize;
+        assert_eq!(alone.robots[0], together.robots[r], "rep {rep}");
+        assert_eq!(alone.caregivers[0], together.caregivers[r], "rep {rep}");
     }
     assert_ne!(
-        together[0].steps, together[1].steps,
+        together.robots[0].steps, together.robots[1].steps,
         "reps have their own streams"
     );
 }
@@ -71,7 +73,7 @@ fn spawn_order_does_not_matter() {
     }
     let shuffled = collect(&setup, &mut world);
     assert_eq!(
-        shuffled.iter().map(|r| r.id).collect::<Vec<_>>(),
+        shuffled.robots.iter().map(|r| r.id).collect::<Vec<_>>(),
         (0..3)
             .map(|rep| RobotId { rep, index: 0 })
             .collect::<Vec<_>>()

@@ -1,7 +1,7 @@
 //! Writing a run's files: `curves.csv`, the figure, and `summary.json` last and atomically.
 
 use super::plot::reward_figure;
-use super::summary::{Curves, Summary};
+use super::summary::Report;
 use crate::error::Error;
 use std::fmt::Write as _;
 use std::fs;
@@ -30,7 +30,8 @@ pub fn prepare_output(dir: &Path) -> Result<(), Error> {
 
 /// Writes the results into `dir` (see [`prepare_output`]); `summary.json` comes last, written
 /// to a temporary name and then renamed, so a folder with a `summary.json` holds a whole run.
-pub fn write_outputs(dir: &Path, summary: &Summary, curves: &Curves) -> Result<(), Error> {
+pub fn write_outputs(dir: &Path, report: &Report) -> Result<(), Error> {
+    let (summary, curves) = (&report.summary, &report.curves);
     let final_path = dir.join("summary.json");
 
     let mut csv = String::from("condition,iteration,reward_ma_mean,reward_ma_sd\n");
@@ -41,6 +42,33 @@ pub fn write_outputs(dir: &Path, summary: &Summary, curves: &Curves) -> Result<(
     }
     let csv_path = dir.join("curves.csv");
     fs::write(&csv_path, csv).map_err(output_error(&csv_path))?;
+
+    let mut table =
+        String::from("condition,rep,robot,nouns,verbs,total,waits,mean_reward,convergence,words\n");
+    for (name, rows) in &report.robots {
+        for r in rows {
+            let convergence: Vec<String> = r
+                .convergence
+                .iter()
+                .map(|c| c.map_or("never".to_owned(), |i| i.to_string()))
+                .collect();
+            let _ = writeln!(
+                table,
+                "{name},{},{},{},{},{},{},{},{},{}",
+                r.rep,
+                r.robot,
+                r.nouns,
+                r.verbs,
+                r.nouns + r.verbs,
+                r.waits,
+                r.mean_reward,
+                convergence.join(";"),
+                r.words.join(" ")
+            );
+        }
+    }
+    let table_path = dir.join("robots.csv");
+    fs::write(&table_path, table).map_err(output_error(&table_path))?;
 
     let svg_path = dir.join("reward.svg");
     fs::write(&svg_path, reward_figure(summary, curves)).map_err(output_error(&svg_path))?;

@@ -2,9 +2,14 @@
 
 mod files;
 mod plot;
+mod population;
 mod summary;
 mod text;
 
 pub use files::{prepare_output, write_outputs};
-pub use summary::{ConditionSummary, Curves, Dist, PhaseSummary, Summary, TestSummary, summarize};
+pub use population::{Moments, PhaseSpread, PopulationSummary, Quantiles, RobotRow};
+pub use summary::{
+    ConditionSummary, Curves, Dist, OrderedMap, PhaseSummary, Report, Summary, TestSummary,
+    summarize,
+};
 pub use text::human_summary;

@@ -1,10 +1,11 @@
 //! The contents of `summary.json` (schema 1), computed from the robots' results.
 
-use crate::experiment::RobotResult;
+use super::population::{PopulationSummary, RobotRow, curves as curve_pass, population};
+use crate::experiment::{Batch, RobotResult};
 use crate::lexicon::Gesture;
 use crate::robot::Arm;
 use crate::scenario::Setup;
-use crate::stats::{convergence, mean_sd, moving_average, welch};
+use crate::stats::{convergence, mean_sd, welch};
 use serde::Serialize as DeriveSerialize;
 use serde::ser::{Serialize, Serializer};
 
@@ -18,7 +19,8 @@ impl Serialize for OrderedMap {
     }
 }
 
-fn round(x: f64, decimals: i32) -> f64 {
+/// `x` rounded to `decimals` decimals, for stable, readable output.
+pub fn round(x: f64, decimals: i32) -> f64 {
     let scale = 10f64.powi(decimals);
     (x * scale).round() / scale
 }
@@ -107,6 +109,8 @@ pub struct ConditionSummary {
     pub vocabulary: Vocabulary,
     /// The Q-table of robot 0 of rep 0.
     pub qtable: QTableSummary,
+    /// How the robots spread: curves, vocabularies, convergence, waits, caregiver load.
+    pub population: PopulationSummary,
 }
 
 /// A comparison between two conditions.
@@ -152,36 +156,6 @@ pub struct Curves {
     pub names: Vec<String>,
     /// Per condition, (mean, sd) per iteration.
     pub curves: Vec<Vec<(f64, f64)>>,
-}
-
-fn curve(results: &[RobotResult], iterations: usize, window: usize) -> Vec<(f64, f64)> {
-    let (mut sum, mut sum2) = (vec![0.0f64; iterations], vec![0.0f64; iterations]);
-    let (mut rewards, mut ma) = (
-        Vec::with_capacity(iterations),
-        Vec::with_capacity(iterations),
-    );
-    for r in results {
-        rewards.clear();
-        rewards.extend(r.steps.iter().map(|s| s.reward));
-        moving_average(&rewards, window, &mut ma);
-        for (i, &v) in ma.iter().enumerate().take(iterations) {
-            sum[i] += v;
-            sum2[i] += v * v;
-        }
-    }
-    let n = results.len().max(1) as f64;
-    sum.iter()
-        .zip(&sum2)
-        .map(|(&s, &s2)| {
-            let mean = s / n;
-            let var = if n > 1.0 {
-                ((s2 - n * mean * mean) / (n - 1.0)).max(0.0)
-            } else {
-                0.0
-            };
-            (round(mean, 6), round(var.sqrt(), 6))
-        })
-        .collect()
 }
 
 fn failures_before_first_success(
@@ -251,22 +225,36 @@ pub fn arm_label(setup: &Setup, arm: Arm) -> String {
     }
 }
 
+/// Everything a run reports: `summary.json`, the curves and the per-robot rows.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Report {
+    /// `summary.json`.
+    pub summary: Summary,
+    /// `curves.csv`.
+    pub curves: Curves,
+    /// `robots.csv`: per condition, one row per robot of every rep.
+    pub robots: Vec<(String, Vec<RobotRow>)>,
+}
+
 /// Summarizes the results of every condition (`results[c]` in (rep, robot) order).
-pub fn summarize(setup: &Setup, reps: u32, results: &[Vec<RobotResult>]) -> (Summary, Curves) {
-    let iterations = setup.iterations as usize;
+pub fn summarize(setup: &Setup, reps: u32, results: &[Batch]) -> Report {
     let mut conditions = Vec::new();
     let mut curves = Curves {
         names: Vec::new(),
         curves: Vec::new(),
     };
-    for (cond, robots) in setup.conditions.iter().zip(results) {
-        let c = curve(robots, iterations, setup.window as usize);
+    let mut rows = Vec::new();
+    for (cond, batch) in setup.conditions.iter().zip(results) {
+        let robots = &batch.robots;
+        let phases = cond.presence.phases(setup.iterations);
+        let pass = curve_pass(setup, robots, &phases);
+        let (population, robot_rows) = population(setup, batch, &phases, &pass);
+        rows.push((cond.name.clone(), robot_rows));
+        let c = pass.mean_sd;
         let mean: Vec<f64> = c.iter().map(|&(m, _)| m).collect();
-        let convergence = cond
-            .presence
-            .phases(setup.iterations)
-            .into_iter()
-            .map(|(start, end)| PhaseSummary {
+        let convergence = phases
+            .iter()
+            .map(|&(start, end)| PhaseSummary {
                 phase_start: start,
                 phase_end: end,
                 iteration: convergence(&mean, start as usize, end as usize).map(|i| i as f64),
@@ -312,6 +300,7 @@ pub fn summarize(setup: &Setup, reps: u32, results: &[Vec<RobotResult>]) -> (Sum
                 verbs: Dist::of(robots.iter().map(|r| r.verbs).collect()),
             },
             qtable,
+            population,
         });
         curves.names.push(cond.name.clone());
         curves.curves.push(c);
@@ -356,5 +345,9 @@ pub fn summarize(setup: &Setup, reps: u32, results: &[Vec<RobotResult>]) -> (Sum
         conditions,
         tests,
     };
-    (summary, curves)
+    Report {
+        summary,
+        curves,
+        robots: rows,
+    }
 }

@@ -388,6 +388,8 @@ pub(super) fn compile(s: &Scenario) -> Result<Setup, Problems> {
         objects,
         robots: pop.robots,
         caregivers: pop.caregivers,
+        memory: pop.memory,
+        capacity: pop.capacity,
         robot: RobotParams {
             position: Vec3::from(r.position),
             reach_radius: r.reach_radius,

@@ -67,8 +67,7 @@ pub struct Object {
     pub position: (f32, f32, f32),
 }
 
-/// Agents per repetition: robots are assigned to caregivers in turn (robot i to caregiver
-/// i mod caregivers), and a caregiver's memory is shared by the robots it attends.
+/// Agents per repetition: robot i is attended by caregiver i mod caregivers.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Population {
@@ -76,6 +75,12 @@ pub struct Population {
     pub robots: u32,
     /// Caregivers per repetition (1..=robots).
     pub caregivers: u32,
+    /// Whether a caregiver keeps one memory of what words mean for all the robots it attends
+    /// or one per robot.
+    pub memory: MemoryScope,
+    /// Requests a caregiver answers per time step (0: no limit); a robot whose caregiver is
+    /// busy waits for the next step.
+    pub capacity: u32,
 }
 
 impl Default for Population {
@@ -83,8 +88,20 @@ impl Default for Population {
         Self {
             robots: 1,
             caregivers: 1,
+            memory: MemoryScope::Shared,
+            capacity: 0,
         }
     }
+}
+
+/// Whose words a caregiver's memory holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum MemoryScope {
+    /// One memory for all its robots: robots that mean different things by one proto-word
+    /// interfere.
+    Shared,
+    /// One memory per robot.
+    PerRobot,
 }
 
 /// The robot's parameters.

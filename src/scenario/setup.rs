@@ -1,5 +1,6 @@
 //! The validated form of a scenario, from which worlds are built.
 
+use super::MemoryScope;
 use crate::caregiver::{Phrasebook, PresenceSchedule};
 use crate::lexicon::{Dictionary, Gesture, WordId};
 use glam::Vec3;
@@ -34,6 +35,10 @@ pub struct Setup {
     pub robots: u32,
     /// Caregivers per repetition.
     pub caregivers: u32,
+    /// Whether caregivers share one memory across their robots.
+    pub memory: MemoryScope,
+    /// Requests a caregiver answers per time step (0: no limit).
+    pub capacity: u32,
     /// Robot parameters.
     pub robot: RobotParams,
     /// Caregiver parameters.

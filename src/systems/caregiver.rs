@@ -1,28 +1,60 @@
 //! Caregiver stage and the caregiver's half of the outcome: giving, labelling, learning, naming.
 
-use crate::caregiver::Stimulus;
+use crate::caregiver::{CaregiverMind, Stimulus};
 use crate::lexicon::{Gesture, WordKind};
 use crate::robot::Act;
-use crate::world::{Attempt, Exchange, Feedback, Intent, Mind, Presence, Rules, Stream, Wards};
+use crate::world::{
+    Attempt, Attention, Exchange, Feedback, Intent, Mind, Presence, RobotId, Rules, Stream, Wards,
+};
 use bevy_ecs::prelude::*;
 
-/// Each present caregiver answers its robots: a real name gets that object, any other word or
-/// a point or hold gets the object its bandit picks, and every gesture it sees is labelled.
+/// Each present caregiver answers its robots, at most `capacity` per step (0: all), starting
+/// after the last robot it answered so that every robot gets its turn. A real name gets that
+/// object; any other word, or a point or hold, gets the object its bandit picks; every gesture
+/// it attends to is labelled. A robot asking a busy caregiver waits; a robot taking or giving
+/// goes on without a label.
 pub fn respond(
     rules: Res<Rules>,
-    mut caregivers: Query<(&Presence, &Wards, &Mind, &mut Stream)>,
-    mut robots: Query<(&Intent, &Attempt, &mut Exchange)>,
+    mut caregivers: Query<(&Presence, &Wards, &mut Mind, &mut Stream, &mut Attention)>,
+    mut robots: Query<(&RobotId, &Intent, &Attempt, &mut Exchange)>,
 ) {
     let setup = &rules.setup;
-    for (presence, wards, mind, mut rng) in &mut caregivers {
-        for robot in wards.iter() {
-            let Ok((intent, attempt, mut exchange)) = robots.get_mut(robot) else {
+    let capacity = setup.capacity;
+    let fresh = || {
+        CaregiverMind::new(
+            setup.dictionary.len(),
+            setup.objects.len(),
+            setup.caregiver.gesture_prior,
+        )
+    };
+    for (presence, wards, mut mind, mut rng, mut attention) in &mut caregivers {
+        let count = wards.len();
+        let start = attention.next as usize % count.max(1);
+        let mut served = 0;
+        for k in 0..count {
+            let slot = (start + k) % count;
+            let Some(Ok((id, intent, attempt, mut exchange))) =
+                wards.iter().nth(slot).map(|robot| robots.get_mut(robot))
+            else {
                 continue;
             };
             *exchange = Exchange::default();
-            if !presence.present {
+            let asks = match intent.act {
+                Act::Say(_) => true,
+                Act::Gesture(..) => attempt.reached,
+                Act::Idle => false,
+            };
+            if !presence.present || !asks {
                 continue;
             }
+            if capacity > 0 && served == capacity {
+                exchange.waiting =
+                    !matches!(intent.act, Act::Gesture(Gesture::Take | Gesture::Give, _));
+                continue;
+            }
+            served += 1;
+            attention.next = (slot + 1) as u32;
+            let mind = mind.0.for_robot(id.index, fresh);
             match intent.act {
                 Act::Say(word) => match setup.dictionary.kind(word) {
                     WordKind::Noun(object) if setup.caregiver.understands_names => {
@@ -31,20 +63,22 @@ pub fn respond(
                     _ => {
                         let stimulus = Stimulus::Heard(word);
                         exchange.stimulus = Some(stimulus);
-                        exchange.given = Some(mind.0.choose(stimulus, &mut rng.0));
+                        exchange.given = Some(mind.choose(stimulus, &mut rng.0));
                     }
                 },
-                Act::Gesture(gesture, object) if attempt.reached => {
+                Act::Gesture(gesture, object) => {
                     exchange.label = Some((gesture, object));
                     if matches!(gesture, Gesture::Point | Gesture::Hold) {
                         let stimulus = Stimulus::Saw(gesture, object);
                         exchange.stimulus = Some(stimulus);
-                        exchange.given = Some(mind.0.choose(stimulus, &mut rng.0));
+                        exchange.given = Some(mind.choose(stimulus, &mut rng.0));
                     }
                 }
-                Act::Gesture(..) | Act::Idle => {}
+                Act::Idle => {}
             }
         }
+        attention.served += u64::from(served);
+        attention.peak = attention.peak.max(served);
     }
 }
 
@@ -53,7 +87,7 @@ pub fn respond(
 pub fn observe(
     rules: Res<Rules>,
     mut caregivers: Query<(&Presence, &Wards, &mut Mind)>,
-    mut robots: Query<(&Feedback, &mut Exchange)>,
+    mut robots: Query<(&RobotId, &Feedback, &mut Exchange)>,
 ) {
     let h = rules.setup.caregiver.h;
     for (presence, wards, mut mind) in &mut caregivers {
@@ -61,11 +95,14 @@ pub fn observe(
             continue;
         }
         for robot in wards.iter() {
-            let Ok((feedback, mut exchange)) = robots.get_mut(robot) else {
+            let Ok((id, feedback, mut exchange)) = robots.get_mut(robot) else {
                 continue;
             };
             if let (Some(stimulus), Some(object)) = (exchange.stimulus, exchange.given) {
-                mind.0.learn(stimulus, object, feedback.reward, h);
+                // The mind that chose exists: `respond` made it.
+                if let Some(mind) = mind.0.existing(id.index) {
+                    mind.learn(stimulus, object, feedback.reward, h);
+                }
             }
             if feedback.satisfied && exchange.given.is_some() {
                 exchange.name_heard = exchange.given;

@@ -2,8 +2,8 @@
 
 use crate::robot::{Act, Arm, aim, context_of};
 use crate::world::{
-    Affordance, Attempt, Intent, Memory, Motivation, Percept, Repertoire, Rules, Sight, Stream,
-    Threading,
+    Affordance, Attempt, History, Intent, Memory, Motivation, Percept, Repertoire, Rules, Sight,
+    Stream, Threading,
 };
 use bevy_ecs::prelude::*;
 use rand::RngExt;
@@ -20,6 +20,7 @@ pub fn decide(
         &Repertoire,
         &Affordance,
         &mut Memory,
+        &History,
         &mut Stream,
         &mut Intent,
     )>,
@@ -28,6 +29,7 @@ pub fn decide(
     let (needs, count) = (setup.needs.len(), setup.objects.len());
     let (low, high) = setup.robot.initial_q;
     let epsilon = setup.robot.epsilon;
+    let iterations = setup.iterations as usize;
     each!(threading, robots, |(
         motivation,
         percept,
@@ -35,10 +37,12 @@ pub fn decide(
         repertoire,
         affordance,
         mut memory,
+        history,
         mut rng,
         mut intent,
     )| {
-        let Some(need) = motivation.active else {
+        let Some(need) = motivation.active.filter(|_| history.0.len() < iterations) else {
+            intent.act = Act::Idle;
             return;
         };
         let context = context_of(

@@ -4,7 +4,7 @@ use crate::lexicon::WordKind;
 use crate::robot::{Act, acquire, credit_name};
 use crate::world::{
     Affordance, Affords, Attempt, Exchange, Feedback, History, Intent, Lexicon, Memory, Motivation,
-    Naming, Repertoire, Rules, Sight, Step, Surroundings, Threading,
+    Naming, Repertoire, Rules, Sight, Step, Surroundings, Threading, Waits,
 };
 use bevy_ecs::prelude::*;
 
@@ -30,6 +30,10 @@ pub fn settle(
         exchange,
         mut feedback,
     )| {
+        if exchange.waiting {
+            *feedback = Feedback::default();
+            return;
+        }
         let obtained = exchange.given.or(attempt.taken);
         let satisfied = match (obtained, motivation.active) {
             (Some(o), Some(need)) => surroundings
@@ -88,6 +92,9 @@ pub fn learn(
         let (Some(need), Act::Say(_) | Act::Gesture(..)) = (motivation.active, intent.act) else {
             return;
         };
+        if exchange.waiting {
+            return;
+        }
         let (row, arm) = (usize::from(intent.row), usize::from(intent.arm));
         memory.0.update(row, arm, feedback.reward, params.h);
         let obtained = feedback.obtained.filter(|_| feedback.satisfied);
@@ -145,18 +152,30 @@ pub fn learn(
     });
 }
 
-/// Records each robot's iteration.
+/// Records each robot's iteration, or that it waited for its caregiver.
 pub fn record(
     threading: Res<Threading>,
-    mut robots: Query<(&Motivation, &Intent, &Feedback, &mut History)>,
+    mut robots: Query<(
+        &Motivation,
+        &Intent,
+        &Exchange,
+        &Feedback,
+        &mut History,
+        &mut Waits,
+    )>,
 ) {
     each!(threading, robots, |(
         motivation,
         intent,
+        exchange,
         feedback,
         mut history,
+        mut waits,
     )| {
-        if let (Some(need), Act::Say(_) | Act::Gesture(..)) = (motivation.active, intent.act) {
+        if exchange.waiting {
+            waits.0 += 1;
+        } else if let (Some(need), Act::Say(_) | Act::Gesture(..)) = (motivation.active, intent.act)
+        {
             history.0.push(Step {
                 need,
                 satisfied: feedback.satisfied,

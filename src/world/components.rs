@@ -3,7 +3,7 @@
 //! Every component is serde-serializable: a world's whole state can be written out.
 
 use crate::bandit::ContextualBandit;
-use crate::caregiver::{CaregiverMind, PresenceSchedule, Stimulus};
+use crate::caregiver::{CaregiverMemory, PresenceSchedule, Stimulus};
 use crate::lexicon::{Gesture, WordId, WordSet};
 use crate::lms::Lms;
 use crate::rng::AgentRng;
@@ -181,6 +181,8 @@ pub struct Exchange {
     pub label: Option<(Gesture, u8)>,
     /// The object the caregiver named after a success.
     pub name_heard: Option<u8>,
+    /// The caregiver was busy: the robot's turn did not happen and it asks again.
+    pub waiting: bool,
 }
 
 /// The outcome of this iteration, shown by the antennas.
@@ -205,6 +207,10 @@ pub struct Step {
     pub reward: f32,
 }
 
+/// Steps the robot spent waiting for a busy caregiver.
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Waits(pub u32);
+
 /// The robot's iterations so far.
 #[derive(Component, Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct History(pub Vec<Step>);
@@ -225,9 +231,20 @@ pub struct Affords(pub u8);
 #[derive(Component, Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Position(pub Vec3);
 
-/// The caregiver's bandit.
+/// The caregiver's memory: its bandit, shared by its robots or one per robot.
 #[derive(Component, Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Mind(pub CaregiverMind);
+pub struct Mind(pub CaregiverMemory);
+
+/// Whom the caregiver answers next, and how much it has answered.
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Attention {
+    /// Slot in its `Wards` of the robot to consider first at the next step.
+    pub next: u32,
+    /// Requests answered so far.
+    pub served: u64,
+    /// Most requests answered in one step.
+    pub peak: u32,
+}
 
 /// Whether the caregiver is there now, and when it will be.
 #[derive(Component, Clone, Debug, PartialEq, Serialize, Deserialize)]

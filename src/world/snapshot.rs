@@ -29,6 +29,7 @@ pub struct RobotState {
     pub exchange: Exchange,
     pub feedback: Feedback,
     pub history: History,
+    pub waits: Waits,
 }
 
 /// A need entity and its components.
@@ -61,6 +62,7 @@ pub struct CaregiverState {
     pub id: CaregiverId,
     pub stream: Stream,
     pub mind: Mind,
+    pub attention: Attention,
     pub presence: Presence,
 }
 
@@ -102,7 +104,7 @@ pub fn snapshot(world: &mut World) -> WorldState {
                 &Sight,
             ),
             (&Memory, &Repertoire, &Lexicon, &Affordance, &Naming),
-            (&Intent, &Attempt, &Exchange, &Feedback, &History),
+            (&Intent, &Attempt, &Exchange, &Feedback, &History, &Waits),
         )>()
         .iter(world)
         .map(|(entity, a, b, c)| RobotState {
@@ -125,6 +127,7 @@ pub fn snapshot(world: &mut World) -> WorldState {
             exchange: *c.2,
             feedback: *c.3,
             history: c.4.clone(),
+            waits: *c.5,
         })
         .collect();
     let needs = world
@@ -159,15 +162,18 @@ pub fn snapshot(world: &mut World) -> WorldState {
         )
         .collect();
     let caregivers = world
-        .query::<(Entity, &CaregiverId, &Stream, &Mind, &Presence)>()
+        .query::<(Entity, &CaregiverId, &Stream, &Mind, &Attention, &Presence)>()
         .iter(world)
-        .map(|(entity, id, stream, mind, presence)| CaregiverState {
-            entity,
-            id: *id,
-            stream: stream.clone(),
-            mind: mind.clone(),
-            presence: presence.clone(),
-        })
+        .map(
+            |(entity, id, stream, mind, attention, presence)| CaregiverState {
+                entity,
+                id: *id,
+                stream: stream.clone(),
+                mind: mind.clone(),
+                attention: *attention,
+                presence: presence.clone(),
+            },
+        )
         .collect();
     WorldState {
         clock: *world.resource::<Clock>(),

@@ -2,12 +2,12 @@
 
 use super::components::*;
 use crate::bandit::ContextualBandit;
-use crate::caregiver::CaregiverMind;
+use crate::caregiver::{CaregiverMemory, CaregiverMind};
 use crate::lexicon::{Gesture, WordSet};
 use crate::lms::Lms;
 use crate::rng::{Role, stream};
 use crate::robot::{Act, Arm};
-use crate::scenario::Setup;
+use crate::scenario::{MemoryScope, Setup};
 use bevy_ecs::prelude::*;
 use std::sync::Arc;
 
@@ -68,11 +68,15 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                         Role::Caregiver,
                         index,
                     )),
-                    Mind(CaregiverMind::new(
-                        setup.dictionary.len(),
-                        setup.objects.len(),
-                        setup.caregiver.gesture_prior,
-                    )),
+                    Mind(match setup.memory {
+                        MemoryScope::Shared => CaregiverMemory::Shared(CaregiverMind::new(
+                            setup.dictionary.len(),
+                            setup.objects.len(),
+                            setup.caregiver.gesture_prior,
+                        )),
+                        MemoryScope::PerRobot => CaregiverMemory::PerRobot(Default::default()),
+                    }),
+                    Attention::default(),
                     Presence {
                         schedule: condition.presence.clone(),
                         present: condition.presence.initially_present,
@@ -145,6 +149,7 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                         Exchange::default(),
                         Feedback::default(),
                         History::default(),
+                        Waits::default(),
                     ),
                 ))
                 .id();

@@ -1,0 +1,132 @@
+//! Populations: several robots per caregiver, caregiver capacity and memory scope.
+
+use motorlex::caregiver::CaregiverMemory;
+use motorlex::experiment;
+use motorlex::report::summarize;
+use motorlex::scenario::{self, Setup};
+use motorlex::world::{new_world, schedule, snapshot, spawn_rep};
+use std::path::Path;
+use std::sync::Arc;
+
+/// The control scenario with another population line.
+fn control_with(population: &str, reps: u32) -> Arc<Setup> {
+    let src = std::fs::read_to_string("scenarios/paper_control.ron")
+        .unwrap()
+        .replace(
+            "population: Population(robots: 1, caregivers: 1),",
+            population,
+        );
+    let mut setup = scenario::parse(Path::new("population.ron"), &src).expect("valid scenario");
+    setup.reps = reps;
+    Arc::new(setup)
+}
+
+#[test]
+fn a_busy_caregiver_makes_robots_wait_and_every_robot_still_lives_its_iterations() {
+    let busy = control_with(
+        "population: Population(robots: 5, caregivers: 1, capacity: 1),",
+        4,
+    );
+    let results = experiment::run(&busy, busy.reps, 1, &|_| ()).unwrap();
+    let robots = &results[0].robots;
+    assert_eq!(robots.len(), 20);
+    assert!(
+        robots.iter().all(|r| r.steps.len() == 300),
+        "every robot has all its iterations"
+    );
+    // One answer per step for five robots: each robot waits about four steps in five.
+    let mean_waits = robots.iter().map(|r| f64::from(r.waits)).sum::<f64>() / 20.0;
+    assert!(
+        (1100.0..=1300.0).contains(&mean_waits),
+        "mean waits {mean_waits}"
+    );
+    let report = summarize(&busy, busy.reps, &results);
+    let load = &report.summary.conditions[0].population.caregiver_load;
+    assert_eq!((load.caregivers, load.peak), (4, 1));
+    assert!((load.requests_per_step - 1.0).abs() < 1e-9, "{load:?}");
+
+    let free = control_with(
+        "population: Population(robots: 5, caregivers: 1, capacity: 0),",
+        4,
+    );
+    let results = experiment::run(&free, free.reps, 1, &|_| ()).unwrap();
+    assert!(results[0].robots.iter().all(|r| r.waits == 0));
+    let report = summarize(&free, free.reps, &results);
+    assert_eq!(
+        report.summary.conditions[0].population.caregiver_load.peak,
+        5
+    );
+}
+
+#[test]
+fn waiting_turns_go_round_every_robot() {
+    // Capacity 2 for 3 robots: the caregiver starts after the last robot it answered, so no
+    // robot waits much longer than the others.
+    let setup = control_with(
+        "population: Population(robots: 3, caregivers: 1, capacity: 2),",
+        1,
+    );
+    let results = experiment::run(&setup, 1, 1, &|_| ()).unwrap();
+    let waits: Vec<u32> = results[0].robots.iter().map(|r| r.waits).collect();
+    let (lo, hi) = (waits.iter().min().unwrap(), waits.iter().max().unwrap());
+    assert!(*lo > 0 && hi - lo <= 2, "waits {waits:?}");
+}
+
+#[test]
+fn memory_scope_decides_how_many_minds_a_caregiver_keeps() {
+    for (scope, minds) in [("Shared", None), ("PerRobot", Some(3))] {
+        let line = format!("population: Population(robots: 3, caregivers: 1, memory: {scope}),");
+        let setup = control_with(&line, 1);
+        let mut world = new_world(setup, 0);
+        spawn_rep(&mut world, 0);
+        let mut tick = schedule();
+        for _ in 0..20 {
+            tick.run(&mut world);
+        }
+        let state = snapshot(&mut world);
+        match (&state.caregivers[0].mind.0, minds) {
+            (CaregiverMemory::Shared(_), None) => {}
+            (CaregiverMemory::PerRobot(per_robot), Some(n)) => assert_eq!(per_robot.len(), n),
+            (memory, _) => panic!("{scope}: unexpected memory {memory:?}"),
+        }
+    }
+}
+
+#[test]
+fn population_summary_counts_every_robot() {
+    let setup = control_with("population: Population(robots: 4, caregivers: 2),", 5);
+    let results = experiment::run(&setup, setup.reps, 2, &|_| ()).unwrap();
+    let report = summarize(&setup, setup.reps, &results);
+    let population = &report.summary.conditions[0].population;
+    assert_eq!(population.robots, 20);
+    assert_eq!(
+        population
+            .vocabulary_histogram
+            .0
+            .iter()
+            .map(|(_, n)| n)
+            .sum::<f64>(),
+        20.0
+    );
+    let curve = &report.summary.conditions[0].reward_curve;
+    let q = &population.reward_quantiles;
+    for i in [10, 100, 299] {
+        assert!(
+            q.p10[i] <= q.p50[i] && q.p50[i] <= q.p90[i],
+            "iteration {i}"
+        );
+        assert!(
+            q.p10[i] - 0.01 <= curve[i] && curve[i] <= q.p90[i] + 0.01,
+            "mean within the spread"
+        );
+    }
+    let share: f64 = population
+        .word_share
+        .0
+        .iter()
+        .filter(|(w, _)| ["cup", "milk"].contains(&w.as_str()))
+        .map(|(_, s)| s)
+        .sum();
+    assert!(share >= 1.0, "every robot names a drink: {share}");
+    assert_eq!(report.robots[0].1.len(), 20);
+}
