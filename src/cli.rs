@@ -2,7 +2,7 @@
 
 use crate::error::Error;
 use crate::experiment;
-use crate::report::{human_summary, prepare_output, summarize, write_outputs};
+use crate::report::{RunLog, human_summary, prepare_output, summarize_points, write_outputs};
 use crate::scenario::{self, Setup};
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -47,6 +47,14 @@ pub enum Command {
     },
 }
 
+/// Robot-iterations of a whole run of `setup`.
+fn robot_iterations(setup: &Setup) -> u64 {
+    u64::from(setup.reps)
+        * u64::from(setup.iterations)
+        * u64::from(setup.robots)
+        * setup.conditions.len() as u64
+}
+
 fn describe(setup: &Setup) -> String {
     let mut out = format!("{}: {}\n", setup.name, setup.description.trim());
     out += &format!(
@@ -81,11 +89,6 @@ fn describe(setup: &Setup) -> String {
             phases.join(", ")
         );
     }
-    let total = u64::from(setup.reps)
-        * u64::from(setup.iterations)
-        * u64::from(setup.robots)
-        * setup.conditions.len() as u64;
-    out += &format!("  {total} robot-iterations in all\n");
     out
 }
 
@@ -93,8 +96,23 @@ fn describe(setup: &Setup) -> String {
 pub fn execute(cli: Cli) -> Result<(), Error> {
     match cli.command {
         Command::Check { scenario } => {
-            let setup = scenario::load(&scenario)?;
-            print!("{}", describe(&setup));
+            let points = scenario::load_plan(&scenario)?;
+            if let Some(first) = points.first() {
+                print!("{}", describe(&first.setup));
+            }
+            if points.len() > 1 {
+                println!("  sweep of {} points:", points.len());
+                for point in &points {
+                    let values: Vec<String> = point
+                        .parameters
+                        .iter()
+                        .map(|(f, v)| format!("{f} = {v}"))
+                        .collect();
+                    println!("    {}", values.join(", "));
+                }
+            }
+            let total: u64 = points.iter().map(|p| robot_iterations(&p.setup)).sum();
+            println!("  {total} robot-iterations in all");
             Ok(())
         }
         Command::Run {
@@ -110,43 +128,70 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
             if threads == Some(0) {
                 return Err(Error::Usage("--threads must be at least 1".into()));
             }
-            let mut setup = scenario::load(&scenario)?;
-            if let Some(seed) = seed {
-                setup.seed = seed;
+            let mut points = scenario::load_plan(&scenario)?;
+            for point in &mut points {
+                if let Some(seed) = seed {
+                    point.setup.seed = seed;
+                }
+                if let Some(reps) = reps {
+                    point.setup.reps = reps;
+                }
             }
-            if let Some(reps) = reps {
-                setup.reps = reps;
-            }
-            let dir = out.unwrap_or_else(|| PathBuf::from("runs").join(&setup.name));
+            let name = points
+                .first()
+                .map(|p| p.setup.name.clone())
+                .unwrap_or_default();
+            let dir = out.unwrap_or_else(|| PathBuf::from("runs").join(&name));
             prepare_output(&dir)?;
-            let setup = Arc::new(setup);
-            let total = u64::from(setup.reps)
-                * u64::from(setup.iterations)
-                * u64::from(setup.robots)
-                * setup.conditions.len() as u64;
+            let log = RunLog::create(&dir)?;
+            let setups: Vec<Arc<Setup>> =
+                points.iter().map(|p| Arc::new(p.setup.clone())).collect();
+            let total: u64 = setups.iter().map(|s| robot_iterations(s)).sum();
             let bar = if std::io::stderr().is_terminal() && total >= 1_000_000 {
                 let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
-                if let Ok(style) = ProgressStyle::with_template(
-                    "{bar:40} {percent}% {human_pos}/{human_len} robot-iterations, {eta} left",
-                ) {
+                let template = if setups.len() > 1 {
+                    "{bar:40} {percent}% {human_pos}/{human_len} robot-iterations, {msg}, {eta} left"
+                } else {
+                    "{bar:40} {percent}% {human_pos}/{human_len} robot-iterations, {eta} left"
+                };
+                if let Ok(style) = ProgressStyle::with_template(template) {
                     bar.set_style(style);
                 }
                 bar
             } else {
                 ProgressBar::hidden()
             };
+            let worlds: u64 = setups
+                .iter()
+                .map(|s| s.conditions.len() as u64 * u64::from(s.reps))
+                .sum();
+            let reps_done = std::sync::atomic::AtomicU64::new(0);
             let started = Instant::now();
+            let finished = |f: experiment::Finished| {
+                log.record(&points[f.point], f.condition, f.batch);
+                let done =
+                    reps_done.fetch_add(f.reps.len() as u64, std::sync::atomic::Ordering::Relaxed);
+                bar.set_message(format!(
+                    "{} of {worlds} point-condition-reps",
+                    done + f.reps.len() as u64
+                ));
+            };
             let results =
-                experiment::run(&setup, setup.reps, threads.unwrap_or(0), &|n| bar.inc(n))
+                experiment::run_points(&setups, threads.unwrap_or(0), &|n| bar.inc(n), &finished)
                     .map_err(|e| {
-                        Error::Usage(format!(
-                            "cannot start {} threads: {e}",
-                            threads.unwrap_or(0)
-                        ))
-                    })?;
+                    Error::Usage(format!(
+                        "cannot start {} threads: {e}",
+                        threads.unwrap_or(0)
+                    ))
+                })?;
             let elapsed = started.elapsed();
             bar.finish_and_clear();
-            let report = summarize(&setup, setup.reps, &results);
+            log.finish()?;
+            let described: Vec<(&[(String, f64)], &Setup)> = points
+                .iter()
+                .map(|p| (p.parameters.as_slice(), &p.setup))
+                .collect();
+            let report = summarize_points(&described, &results);
             write_outputs(&dir, &report)?;
             print!("{}", human_summary(&report.summary));
             println!(

@@ -201,35 +201,87 @@ fn collect_robots(setup: &Setup, world: &mut World) -> Vec<RobotResult> {
 }
 
 /// Runs `reps` repetitions of every condition on `threads` threads (0: all cores); `tick` is
-/// told how many robot-iterations each finished world step made. One result list per
-/// condition, each in (rep, index) order.
+/// told how many robot-iterations each finished world step made. One result per condition,
+/// each in (rep, index) order.
 pub fn run(
     setup: &Arc<Setup>,
     reps: u32,
     threads: usize,
     tick: &(dyn Fn(u64) + Sync),
 ) -> Result<Vec<Batch>, rayon::ThreadPoolBuildError> {
+    let setup = if setup.reps == reps {
+        setup.clone()
+    } else {
+        Arc::new(Setup {
+            reps,
+            ..(**setup).clone()
+        })
+    };
+    let mut points = run_points(&[setup], threads, tick, &|_| ())?;
+    Ok(points.pop().unwrap_or_default())
+}
+
+/// A world that has finished: which point of a sweep and which condition it played, its
+/// repetitions, and what it left behind.
+pub struct Finished<'a> {
+    /// Index of the point.
+    pub point: usize,
+    /// Index of the condition.
+    pub condition: usize,
+    /// Its repetitions.
+    pub reps: std::ops::Range<u32>,
+    /// Its results.
+    pub batch: &'a Batch,
+}
+
+/// Runs every condition of every point (`setup.reps` repetitions each) on `threads` threads
+/// (0: all cores), all worlds of all points side by side; `finished` hears of each world as
+/// it ends, in no particular order. Results per point, then per condition, in (rep, index)
+/// order, whatever the thread count.
+pub fn run_points(
+    setups: &[Arc<Setup>],
+    threads: usize,
+    tick: &(dyn Fn(u64) + Sync),
+    finished: &(dyn Fn(Finished) + Sync),
+) -> Result<Vec<Vec<Batch>>, rayon::ThreadPoolBuildError> {
     init_task_pool(threads);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()?;
     let workers = pool.current_num_threads() as u32;
-    let batch = reps.div_ceil(workers * 2).clamp(1, MAX_BATCH);
-    let jobs: Vec<(usize, std::ops::Range<u32>)> = (0..setup.conditions.len())
-        .flat_map(|c| {
-            (0..reps)
-                .step_by(batch as usize)
-                .map(move |start| (c, start..(start + batch).min(reps)))
+    let jobs: Vec<(usize, usize, std::ops::Range<u32>)> = setups
+        .iter()
+        .enumerate()
+        .flat_map(|(p, setup)| {
+            let reps = setup.reps;
+            let batch = reps.div_ceil(workers * 2).clamp(1, MAX_BATCH);
+            (0..setup.conditions.len()).flat_map(move |c| {
+                (0..reps)
+                    .step_by(batch as usize)
+                    .map(move |start| (p, c, start..(start + batch).min(reps)))
+            })
         })
         .collect();
-    let batches: Vec<(usize, Batch)> = pool.install(|| {
+    let batches: Vec<(usize, usize, Batch)> = pool.install(|| {
         jobs.into_par_iter()
-            .map(|(c, range)| (c, run_batch(setup, c, range, tick)))
+            .map(|(point, condition, reps)| {
+                let batch = run_batch(&setups[point], condition, reps.clone(), tick);
+                finished(Finished {
+                    point,
+                    condition,
+                    reps,
+                    batch: &batch,
+                });
+                (point, condition, batch)
+            })
             .collect()
     });
-    let mut per_condition = vec![Batch::default(); setup.conditions.len()];
-    for (c, batch) in batches {
-        per_condition[c].extend(batch);
+    let mut results: Vec<Vec<Batch>> = setups
+        .iter()
+        .map(|s| vec![Batch::default(); s.conditions.len()])
+        .collect();
+    for (point, condition, batch) in batches {
+        results[point][condition].extend(batch);
     }
-    Ok(per_condition)
+    Ok(results)
 }

@@ -367,3 +367,112 @@ fn a_large_world_is_identical_across_thread_counts() {
         5000
     );
 }
+
+#[test]
+fn a_sweep_reports_every_grid_point_and_streams_its_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("load");
+    let run = motorlex(&[
+        "run",
+        "scenarios/population_caregiver_load.ron",
+        "--reps",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(run.status.code(), Some(0), "{}", text(&run.stderr));
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+    let points = summary["points"].as_array().unwrap();
+    let ks: Vec<f64> = points
+        .iter()
+        .map(|p| {
+            p["parameters"]["population.robots_per_caregiver"]
+                .as_f64()
+                .unwrap()
+        })
+        .collect();
+    assert_eq!(ks, [1.0, 2.0, 5.0, 10.0, 20.0]);
+    for p in points {
+        assert_eq!(p["conditions"].as_array().unwrap().len(), 2);
+        assert_eq!(p["conditions"][0]["population"]["robots"], 40);
+        assert!(
+            p["tests"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .any(|t| t["metric"] == "vocabulary.total")
+        );
+    }
+    assert_eq!(
+        summary["conditions"].as_array().unwrap().len(),
+        0,
+        "with a sweep, results are per point"
+    );
+    // Loaded caregivers: robots wait more as a caregiver attends more of them.
+    let waits: Vec<f64> = points
+        .iter()
+        .map(|p| {
+            p["conditions"][0]["population"]["waits"]["mean"]
+                .as_f64()
+                .unwrap()
+        })
+        .collect();
+    assert!(waits.windows(2).all(|w| w[0] < w[1]), "waits {waits:?}");
+
+    let runs = std::fs::read_to_string(out.join("runs.jsonl")).unwrap();
+    let lines: Vec<serde_json::Value> = runs
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    let robots: usize = lines
+        .iter()
+        .map(|l| l["robots"].as_array().unwrap().len())
+        .sum();
+    assert_eq!(
+        robots,
+        5 * 2 * 2 * 20,
+        "every robot of every point, condition and rep"
+    );
+    let steps = lines[0]["robots"][0]["steps"].as_str().unwrap();
+    assert_eq!(steps.len(), 300);
+    assert!(steps.chars().all(|c| "abcABC".contains(c)));
+
+    let csv = std::fs::read_to_string(out.join("curves.csv")).unwrap();
+    assert!(csv.contains("\nwords_only[population.robots_per_caregiver=20],300,"));
+    assert_eq!(csv.lines().count(), 1 + 5 * 2 * 300);
+    let table = std::fs::read_to_string(out.join("robots.csv")).unwrap();
+    assert_eq!(table.lines().count(), 1 + 5 * 2 * 2 * 20);
+}
+
+#[test]
+fn a_bad_sweep_field_is_located() {
+    let dir = tempfile::tempdir().unwrap();
+    let src = std::fs::read_to_string("scenarios/population_caregiver_load.ron")
+        .unwrap()
+        .replace(
+            "\"population.robots_per_caregiver\"",
+            "\"population.colour\"",
+        );
+    let path = dir.path().join("sweep.ron");
+    std::fs::write(&path, src).unwrap();
+    let out = motorlex(&["check", path.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = text(&out.stderr);
+    assert!(
+        stderr.starts_with(&format!("{}:", path.display()))
+            && stderr.contains("\"population.colour\" cannot be swept"),
+        "{stderr}"
+    );
+    let bad_value = std::fs::read_to_string("scenarios/population_caregiver_load.ron")
+        .unwrap()
+        .replace("values: [1, 2, 5, 10, 20]", "values: [1, 2.5]");
+    std::fs::write(&path, bad_value).unwrap();
+    let out = motorlex(&["check", path.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out.stderr).contains("takes a whole number, not 2.5"),
+        "{}",
+        text(&out.stderr)
+    );
+}

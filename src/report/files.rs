@@ -3,14 +3,95 @@
 use super::plot::reward_figure;
 use super::summary::Report;
 use crate::error::Error;
+use crate::experiment::Batch;
+use crate::scenario::Point;
 use std::fmt::Write as _;
 use std::fs;
+use std::fs::File;
+use std::io::{BufWriter, Write as _};
 use std::path::Path;
+use std::path::PathBuf;
+use std::sync::Mutex;
 
 fn output_error(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
     move |source| Error::Output {
         path: path.to_owned(),
         source,
+    }
+}
+
+/// `runs.jsonl`: one line per finished world, written as worlds finish, so that a run cut
+/// short leaves every finished world on disk (a last line may be cut off).
+pub struct RunLog {
+    path: PathBuf,
+    /// The file, and the first write that failed.
+    file: Mutex<(BufWriter<File>, Option<std::io::Error>)>,
+}
+
+impl RunLog {
+    /// Creates (or empties) `runs.jsonl` in `dir`.
+    pub fn create(dir: &Path) -> Result<Self, Error> {
+        let path = dir.join("runs.jsonl");
+        let file = File::create(&path).map_err(output_error(&path))?;
+        Ok(Self {
+            path,
+            file: Mutex::new((BufWriter::new(file), None)),
+        })
+    }
+
+    /// Appends a finished world of point `point`, condition `condition`: each robot's words,
+    /// waits and steps (one letter per iteration: its need, `a` for need 0, capital when the
+    /// need was satisfied). A failed write is reported by [`RunLog::finish`].
+    pub fn record(&self, point: &Point, condition: usize, batch: &Batch) {
+        let setup = &point.setup;
+        let robots: Vec<serde_json::Value> = batch
+            .robots
+            .iter()
+            .map(|r| {
+                let steps: String = r
+                    .steps
+                    .iter()
+                    .map(|s| {
+                        let letter = char::from(b'a' + s.need);
+                        if s.satisfied { letter.to_ascii_uppercase() } else { letter }
+                    })
+                    .collect();
+                let words: Vec<&str> = r.words.iter().map(|&w| setup.dictionary.text(w)).collect();
+                serde_json::json!({
+                    "rep": r.id.rep, "robot": r.id.index, "waits": r.waits, "words": words, "steps": steps,
+                })
+            })
+            .collect();
+        let parameters: serde_json::Map<String, serde_json::Value> = point
+            .parameters
+            .iter()
+            .map(|(f, v)| (f.clone(), serde_json::json!(v)))
+            .collect();
+        let line = serde_json::json!({
+            "parameters": parameters,
+            "condition": setup.conditions[condition].name,
+            "robots": robots,
+        });
+        let mut guard = self
+            .file
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        let (file, failed) = &mut *guard;
+        if let Err(e) = writeln!(file, "{line}").and_then(|()| file.flush()) {
+            failed.get_or_insert(e);
+        }
+    }
+
+    /// Flushes the log; reports a write that failed.
+    pub fn finish(self) -> Result<(), Error> {
+        let (mut file, failed) = self
+            .file
+            .into_inner()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        match failed {
+            Some(e) => Err(output_error(&self.path)(e)),
+            None => file.flush().map_err(output_error(&self.path)),
+        }
     }
 }
 

@@ -6,10 +6,10 @@ mod population;
 mod summary;
 mod text;
 
-pub use files::{prepare_output, write_outputs};
+pub use files::{RunLog, prepare_output, write_outputs};
 pub use population::{Moments, PhaseSpread, PopulationSummary, Quantiles, RobotRow};
 pub use summary::{
-    ConditionSummary, Curves, Dist, OrderedMap, PhaseSummary, Report, Summary, TestSummary,
-    summarize,
+    ConditionSummary, Curves, Dist, OrderedMap, PhaseSummary, PointSummary, Report, Summary,
+    TestSummary, summarize, summarize_points,
 };
 pub use text::human_summary;

@@ -147,6 +147,21 @@ pub struct Summary {
     pub conditions: Vec<ConditionSummary>,
     /// Welch tests between every pair of conditions.
     pub tests: Vec<TestSummary>,
+    /// With a sweep, one entry per grid point (and `conditions` and `tests` are empty);
+    /// absent without one.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub points: Vec<PointSummary>,
+}
+
+/// The results of one point of a sweep.
+#[derive(Clone, Debug, PartialEq, DeriveSerialize)]
+pub struct PointSummary {
+    /// The value of every swept field.
+    pub parameters: OrderedMap,
+    /// One entry per condition, as in a run without a sweep.
+    pub conditions: Vec<ConditionSummary>,
+    /// Welch tests between every pair of conditions.
+    pub tests: Vec<TestSummary>,
 }
 
 /// Mean and sd of the moving-average curve, per condition, for `curves.csv`.
@@ -344,10 +359,58 @@ pub fn summarize(setup: &Setup, reps: u32, results: &[Batch]) -> Report {
         reps,
         conditions,
         tests,
+        points: Vec::new(),
     };
     Report {
         summary,
         curves,
         robots: rows,
     }
+}
+
+/// Summarizes a sweep: every point (its parameters and setup) with its results. Without
+/// parameters (no sweep) this is [`summarize`] of the one point.
+pub fn summarize_points(points: &[(&[(String, f64)], &Setup)], results: &[Vec<Batch>]) -> Report {
+    let empty = || Curves {
+        names: Vec::new(),
+        curves: Vec::new(),
+    };
+    let first = points.first().map(|&(_, s)| s);
+    if let ([(parameters, setup)], [batches]) = (points, results)
+        && parameters.is_empty()
+    {
+        return summarize(setup, setup.reps, batches);
+    }
+    let mut report = Report {
+        summary: Summary {
+            schema: 1,
+            scenario: first.map(|s| s.name.clone()).unwrap_or_default(),
+            seed: first.map_or(0, |s| s.seed),
+            reps: first.map_or(0, |s| s.reps),
+            conditions: Vec::new(),
+            tests: Vec::new(),
+            points: Vec::new(),
+        },
+        curves: empty(),
+        robots: Vec::new(),
+    };
+    for (&(parameters, setup), batches) in points.iter().zip(results) {
+        let point = summarize(setup, setup.reps, batches);
+        let label: Vec<String> = parameters.iter().map(|(f, v)| format!("{f}={v}")).collect();
+        let tag = |name: &str| format!("{name}[{}]", label.join(" "));
+        report
+            .curves
+            .names
+            .extend(point.curves.names.iter().map(|n| tag(n)));
+        report.curves.curves.extend(point.curves.curves);
+        report
+            .robots
+            .extend(point.robots.into_iter().map(|(n, rows)| (tag(&n), rows)));
+        report.summary.points.push(PointSummary {
+            parameters: OrderedMap(parameters.to_vec()),
+            conditions: point.summary.conditions,
+            tests: point.summary.tests,
+        });
+    }
+    report
 }

@@ -1,6 +1,6 @@
 //! The human summary printed by `motorlex run`.
 
-use super::summary::{Dist, Summary};
+use super::summary::{ConditionSummary, Dist, Summary, TestSummary};
 use std::fmt::Write as _;
 
 fn dist(d: &Dist) -> String {
@@ -15,7 +15,33 @@ pub fn human_summary(summary: &Summary) -> String {
         "{} — seed {}, {} reps",
         summary.scenario, summary.seed, summary.reps
     );
-    for c in &summary.conditions {
+    let mut blocks: Vec<(String, &[ConditionSummary], &[TestSummary])> =
+        vec![(String::new(), &summary.conditions, &summary.tests)];
+    for point in &summary.points {
+        let values: Vec<String> = point
+            .parameters
+            .0
+            .iter()
+            .map(|(f, v)| format!("{f} = {v}"))
+            .collect();
+        blocks.push((
+            format!("\n== {}", values.join(", ")),
+            &point.conditions,
+            &point.tests,
+        ));
+    }
+    for (title, conditions, tests) in blocks {
+        if !title.is_empty() {
+            let _ = writeln!(out, "{title}");
+        }
+        write_conditions(&mut out, conditions, summary.points.is_empty());
+        write_tests(&mut out, tests);
+    }
+    out
+}
+
+fn write_conditions(out: &mut String, conditions: &[ConditionSummary], tables: bool) {
+    for c in conditions {
         let _ = writeln!(
             out,
             "\n{} ({} iterations, window {})",
@@ -45,6 +71,20 @@ pub fn human_summary(summary: &Summary) -> String {
             dist(&v.nouns),
             dist(&v.verbs)
         );
+        let population = &c.population;
+        if population.robots > 1 {
+            let _ = writeln!(
+                out,
+                "  population: {} robots; waits {:.1} steps on average; caregivers answer {:.2} requests per step (peak {})",
+                population.robots,
+                population.waits.mean,
+                population.caregiver_load.requests_per_step,
+                population.caregiver_load.peak
+            );
+        }
+        if !tables {
+            continue;
+        }
         let _ = writeln!(
             out,
             "  Q-table of rep {} robot {}:",
@@ -72,7 +112,10 @@ pub fn human_summary(summary: &Summary) -> String {
             out.push('\n');
         }
     }
-    for t in &summary.tests {
+}
+
+fn write_tests(out: &mut String, tests: &[TestSummary]) {
+    for t in tests {
         let t_text = t.t.map_or("-".to_owned(), |t| format!("{t:.2}"));
         let _ = writeln!(
             out,
@@ -80,5 +123,4 @@ pub fn human_summary(summary: &Summary) -> String {
             t.metric, t.a, t.b, t.p
         );
     }
-    out
 }

@@ -68,6 +68,9 @@ pub(super) fn compile(s: &Scenario) -> Result<Setup, Problems> {
     check(&mut p, !s.needs.is_empty(), vec![Field("needs")], || {
         "at least one need is required".into()
     });
+    check(&mut p, s.needs.len() <= 26, vec![Field("needs")], || {
+        format!("at most 26 needs, not {}", s.needs.len())
+    });
     for (i, name) in duplicates(s.needs.iter().map(String::as_str)) {
         p.push((
             vec![Field("needs"), Index(i)],

@@ -6,6 +6,7 @@
 mod compile;
 pub mod locate;
 mod setup;
+pub mod sweep;
 
 pub use setup::{CaregiverParams, ConditionSetup, ObjectSetup, RobotParams, Setup};
 
@@ -51,6 +52,28 @@ pub struct Scenario {
     pub caregiver: Caregiver,
     /// The conditions compared (at least one).
     pub conditions: Vec<Condition>,
+    /// A grid of values for some fields: every combination is run, as a point of its own.
+    #[serde(default)]
+    pub sweep: Vec<Axis>,
+}
+
+/// One axis of a sweep.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Axis {
+    /// The field, e.g. `population.capacity` (see [`sweep::FIELDS`]).
+    pub field: String,
+    /// Its values, in order.
+    pub values: Vec<f64>,
+}
+
+/// A point of a sweep: its parameter values and its validated scenario.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Point {
+    /// (field, value) of every swept field; empty without a sweep.
+    pub parameters: Vec<(String, f64)>,
+    /// The scenario at this point.
+    pub setup: Setup,
 }
 
 /// An object: what it looks like, what it is good for, where it stands.
@@ -225,43 +248,84 @@ mod defaults {
     }
 }
 
-/// Reads, parses and validates a scenario file.
-pub fn load(path: &Path) -> Result<Setup, Diagnostics> {
-    let src = std::fs::read_to_string(path).map_err(|e| {
+fn read(path: &Path) -> Result<String, Diagnostics> {
+    std::fs::read_to_string(path).map_err(|e| {
         Diagnostics(vec![Located {
             path: path.to_owned(),
             line: 1,
             col: 1,
             message: format!("cannot read the scenario: {e}"),
         }])
-    })?;
-    parse(path, &src)
+    })
 }
 
-/// Parses and validates scenario text; `path` is only used in messages.
+/// Reads, parses and validates a scenario file, as written (a sweep is checked, not applied).
+pub fn load(path: &Path) -> Result<Setup, Diagnostics> {
+    parse(path, &read(path)?)
+}
+
+/// Parses and validates scenario text, as written; `path` is only used in messages.
 pub fn parse(path: &Path, src: &str) -> Result<Setup, Diagnostics> {
-    let scenario: Scenario = ron::from_str(src).map_err(|e| {
+    let scenario = syntax(path, src)?;
+    plan_of(path, src, &scenario)?;
+    compile::compile(&scenario).map_err(|p| located(path, src, p, ""))
+}
+
+/// Reads a scenario file and validates every point of its sweep (one point without a sweep).
+pub fn load_plan(path: &Path) -> Result<Vec<Point>, Diagnostics> {
+    let src = read(path)?;
+    plan_of(path, &src, &syntax(path, &src)?)
+}
+
+fn syntax(path: &Path, src: &str) -> Result<Scenario, Diagnostics> {
+    ron::from_str(src).map_err(|e| {
         Diagnostics(vec![Located {
             path: path.to_owned(),
             line: e.span.start.line.max(1),
             col: e.span.start.col.max(1),
             message: e.code.to_string(),
         }])
-    })?;
-    compile::compile(&scenario).map_err(|problems| {
-        Diagnostics(
-            problems
-                .into_iter()
-                .map(|(steps, message)| {
-                    let (line, col) = locate::line_col(src, locate::locate(src, &steps));
-                    Located {
-                        path: path.to_owned(),
-                        line,
-                        col,
-                        message,
-                    }
-                })
-                .collect(),
-        )
     })
+}
+
+fn plan_of(path: &Path, src: &str, scenario: &Scenario) -> Result<Vec<Point>, Diagnostics> {
+    let points = sweep::expand(scenario, &scenario.sweep).map_err(|p| located(path, src, p, ""))?;
+    points
+        .into_iter()
+        .map(|(parameters, point)| {
+            let context = if parameters.is_empty() {
+                String::new()
+            } else {
+                let values: Vec<String> = parameters
+                    .iter()
+                    .map(|(f, v)| format!("{f} = {v}"))
+                    .collect();
+                format!("at sweep point {}: ", values.join(", "))
+            };
+            let setup = compile::compile(&point).map_err(|p| located(path, src, p, &context))?;
+            Ok(Point { parameters, setup })
+        })
+        .collect()
+}
+
+fn located(
+    path: &Path,
+    src: &str,
+    problems: Vec<(Vec<locate::Step>, String)>,
+    context: &str,
+) -> Diagnostics {
+    Diagnostics(
+        problems
+            .into_iter()
+            .map(|(steps, message)| {
+                let (line, col) = locate::line_col(src, locate::locate(src, &steps));
+                Located {
+                    path: path.to_owned(),
+                    line,
+                    col,
+                    message: format!("{context}{message}"),
+                }
+            })
+            .collect(),
+    )
 }
