@@ -1,7 +1,9 @@
 //! Throughput of the paper's words-and-actions experiment, in robot-iterations per second.
 //!
 //! `cargo bench --bench experiment`; the `world` group runs one world of N repetitions on one
-//! thread (per-core throughput), `run` the whole experiment on 1 and 2 threads.
+//! thread (per-core throughput), `run` the whole experiment on 1 and 2 threads, `population`
+//! one repetition of N robots and N/10 caregivers in one world (`population_100k.ron` scaled),
+//! on all cores: its throughput should not fall as N grows.
 
 use divan::Bencher;
 use divan::counter::ItemsCount;
@@ -34,4 +36,22 @@ fn run(bencher: Bencher, threads: usize) {
     bencher
         .counter(ItemsCount::new(2000 * u64::from(setup.iterations)))
         .bench(|| experiment::run(setup, 2000, threads, &|_| ()).expect("thread pool"));
+}
+
+static POPULATION: LazyLock<Setup> = LazyLock::new(|| {
+    scenario::load(Path::new("scenarios/population_100k.ron")).expect("bundled scenario")
+});
+
+/// One world of `robots` robots and `robots / 10` caregivers, 300 iterations each.
+#[divan::bench(args = [100, 1_000, 10_000, 100_000], sample_count = 3, sample_size = 1)]
+fn population(bencher: Bencher, robots: u32) {
+    let setup = Arc::new(Setup {
+        robots,
+        caregivers: robots / 10,
+        reps: 1,
+        ..POPULATION.clone()
+    });
+    bencher
+        .counter(ItemsCount::new(u64::from(robots * setup.iterations)))
+        .bench(|| experiment::run(&setup, 1, 0, &|_| ()).expect("thread pool"));
 }

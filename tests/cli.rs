@@ -476,3 +476,54 @@ fn a_bad_sweep_field_is_located() {
         text(&out.stderr)
     );
 }
+
+#[test]
+fn a_sweep_cut_short_leaves_its_finished_runs_and_no_summary() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("cut");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_motorlex"))
+        .args([
+            "run",
+            "scenarios/population_caregiver_load.ron",
+            "--reps",
+            "40",
+            "--threads",
+            "1",
+        ])
+        .args(["--out", out.to_str().unwrap()])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let runs = out.join("runs.jsonl");
+    let started = std::time::Instant::now();
+    while std::fs::read_to_string(&runs).map_or(0, |s| s.lines().count()) < 2 {
+        assert!(
+            started.elapsed().as_secs() < 120,
+            "no finished run appeared"
+        );
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the run ended before it could be cut"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    // SIGINT, as Ctrl-C sends it.
+    Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    let status = child.wait().unwrap();
+    assert!(!status.success());
+    assert!(
+        !out.join("summary.json").exists(),
+        "a cut run never claims completeness"
+    );
+    let text = std::fs::read_to_string(&runs).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    // Every line but possibly a last one cut mid-write is a whole finished world.
+    for line in &lines[..lines.len() - 1] {
+        let run: serde_json::Value = serde_json::from_str(line).unwrap();
+        assert!(run["robots"].as_array().is_some_and(|r| !r.is_empty()));
+    }
+}

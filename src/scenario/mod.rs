@@ -90,7 +90,7 @@ pub struct Object {
     pub position: (f32, f32, f32),
 }
 
-/// Agents per repetition: robot i is attended by caregiver i mod caregivers.
+/// Agents per repetition: robots are dealt to caregivers in consecutive, even blocks.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Population {

@@ -21,6 +21,13 @@ pub fn reserve_histories(world: &mut World) {
     }
 }
 
+/// The caregiver of robot `robot` among `robots` robots and `caregivers` caregivers: robots
+/// are dealt out in consecutive blocks, as even as can be (robots 0..k to caregiver 0, ...),
+/// so that a caregiver's robots also lie together in memory.
+pub fn attended_by(robot: u32, robots: u32, caregivers: u32) -> usize {
+    (u64::from(robot) * u64::from(caregivers) / u64::from(robots.max(1))) as usize
+}
+
 /// An empty world playing condition `condition` of `setup`, with its resources.
 pub fn new_world(setup: Arc<Setup>, condition: usize) -> World {
     let mut world = World::new();
@@ -31,8 +38,8 @@ pub fn new_world(setup: Arc<Setup>, condition: usize) -> World {
     world
 }
 
-/// Spawns repetition `rep` into `world`: its objects, caregivers, robots (robot i attended by
-/// caregiver i mod caregivers) and each robot's need entities. Returns the robots.
+/// Spawns repetition `rep` into `world`: its objects, caregivers, robots (in blocks per
+/// caregiver, see [`attended_by`]) and each robot's need entities. Returns the robots.
 pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
     let rules = world.resource::<Rules>().clone();
     let setup = &rules.setup;
@@ -120,7 +127,7 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                             reach_radius: setup.robot.reach_radius,
                         },
                         Surroundings(objects.clone()),
-                        CaredBy(caregivers[(index % setup.caregivers) as usize]),
+                        CaredBy(caregivers[attended_by(index, setup.robots, setup.caregivers)]),
                         Percept {
                             caregiver_present: false,
                             within_reach: 0,
@@ -159,4 +166,26 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
             robot
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::attended_by;
+
+    #[test]
+    fn robots_are_dealt_to_caregivers_in_even_blocks() {
+        let of = |robots, caregivers| {
+            (0..robots)
+                .map(|r| attended_by(r, robots, caregivers))
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(of(6, 2), [0, 0, 0, 1, 1, 1]);
+        assert_eq!(of(5, 2), [0, 0, 0, 1, 1]);
+        assert_eq!(of(3, 3), [0, 1, 2]);
+        let counts = of(100, 7).iter().fold([0; 7], |mut c, &k| {
+            c[k] += 1;
+            c
+        });
+        assert!(counts.iter().all(|&n| n == 14 || n == 15), "{counts:?}");
+    }
 }
