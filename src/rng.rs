@@ -14,6 +14,8 @@ pub enum Role {
     Robot = 1,
     /// A virtual caregiver.
     Caregiver = 2,
+    /// The dealing of a repetition's robots to its caregivers (index: the clock's step).
+    Pairing = 3,
 }
 
 /// One step of SplitMix64, a well-mixed bijection of `u64`.

@@ -130,3 +130,49 @@ fn population_summary_counts_every_robot() {
     assert!(share >= 1.0, "every robot names a drink: {share}");
     assert_eq!(report.robots[0].1.len(), 20);
 }
+
+#[test]
+fn reshuffling_deals_the_robots_out_again_in_even_blocks() {
+    use motorlex::world::{CaredBy, RobotId};
+    let line = "population: Population(robots: 12, caregivers: 3, pairing: Reshuffle(every: 10)),";
+    let setup = control_with(line, 1);
+    let mut world = new_world(setup, 0);
+    spawn_rep(&mut world, 0);
+    let pairs = |world: &mut bevy_ecs::world::World| {
+        let mut pairs: Vec<(u32, bevy_ecs::entity::Entity)> = world
+            .query::<(&RobotId, &CaredBy)>()
+            .iter(world)
+            .map(|(id, c)| (id.index, c.0))
+            .collect();
+        pairs.sort();
+        pairs
+    };
+    let initial = pairs(&mut world);
+    let mut previous = initial.clone();
+    let mut tick = schedule();
+    let mut changed = false;
+    for step in 1..=30 {
+        tick.run(&mut world);
+        let now = pairs(&mut world);
+        if step % 10 != 0 {
+            assert_eq!(
+                now, previous,
+                "step {step}: pairs change only at a reshuffle"
+            );
+        }
+        previous = now.clone();
+        let mut per_caregiver = std::collections::BTreeMap::new();
+        for (_, c) in &now {
+            *per_caregiver.entry(*c).or_insert(0) += 1;
+        }
+        assert!(
+            per_caregiver.values().all(|&n| n == 4),
+            "step {step}: {per_caregiver:?}"
+        );
+        if step % 10 != 0 {
+            continue;
+        }
+        changed |= now != initial;
+    }
+    assert!(changed, "three reshuffles kept the first blocks");
+}

@@ -2,7 +2,7 @@
 
 use super::locate::Step::{self, Field, Index};
 use super::setup::{CaregiverParams, ConditionSetup, ObjectSetup, RobotParams, Setup};
-use super::{Presence, Scenario};
+use super::{Pairing, Presence, Scenario};
 use crate::caregiver::{Phrasebook, PresenceChange, PresenceSchedule};
 use crate::lexicon::{Dictionary, Gesture, WordKind};
 use crate::rng::name_key;
@@ -204,6 +204,12 @@ pub(super) fn compile(s: &Scenario) -> Result<Setup, Problems> {
         vec![Field("population"), Field("caregivers")],
         || format!("caregivers must be between 1 and robots ({})", pop.robots),
     );
+    check(
+        &mut p,
+        pop.pairing != Pairing::Reshuffle { every: 0 },
+        vec![Field("population"), Field("pairing")],
+        || "a reshuffle needs every >= 1".into(),
+    );
 
     let r = &s.robot;
     let at = |f| vec![Field("robot"), Field(f)];
@@ -393,6 +399,7 @@ pub(super) fn compile(s: &Scenario) -> Result<Setup, Problems> {
         caregivers: pop.caregivers,
         memory: pop.memory,
         capacity: pop.capacity,
+        pairing: pop.pairing,
         robot: RobotParams {
             position: Vec3::from(r.position),
             reach_radius: r.reach_radius,

@@ -104,6 +104,21 @@ pub struct Population {
     /// Requests a caregiver answers per time step (0: no limit); a robot whose caregiver is
     /// busy waits for the next step.
     pub capacity: u32,
+    /// Who attends to whom over time.
+    pub pairing: Pairing,
+}
+
+/// Who attends to whom over time.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Pairing {
+    /// The same blocks of robots per caregiver for the whole run.
+    Fixed,
+    /// Every `every` steps of the clock the robots of each repetition are shuffled and dealt
+    /// to its caregivers again, in even blocks.
+    Reshuffle {
+        /// Steps between two re-pairings (>= 1).
+        every: u32,
+    },
 }
 
 impl Default for Population {
@@ -113,6 +128,7 @@ impl Default for Population {
             caregivers: 1,
             memory: MemoryScope::Shared,
             capacity: 0,
+            pairing: Pairing::Fixed,
         }
     }
 }

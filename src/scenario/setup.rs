@@ -1,6 +1,6 @@
 //! The validated form of a scenario, from which worlds are built.
 
-use super::MemoryScope;
+use super::{MemoryScope, Pairing};
 use crate::caregiver::{Phrasebook, PresenceSchedule};
 use crate::lexicon::{Dictionary, Gesture, WordId};
 use glam::Vec3;
@@ -39,6 +39,8 @@ pub struct Setup {
     pub memory: MemoryScope,
     /// Requests a caregiver answers per time step (0: no limit).
     pub capacity: u32,
+    /// Who attends to whom over time.
+    pub pairing: Pairing,
     /// Robot parameters.
     pub robot: RobotParams,
     /// Caregiver parameters.

@@ -25,5 +25,5 @@ mod perception;
 pub use caregiver::{observe, respond};
 pub use decision::{act, decide};
 pub use learning::{learn, record, settle};
-pub use motivation::{advance_clock, draw_needs, update_presence};
+pub use motivation::{advance_clock, draw_needs, repair, update_presence};
 pub use perception::perceive;

@@ -11,7 +11,8 @@ pub struct Tick;
 /// The stages of one iteration, run in this order.
 #[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Stage {
-    /// The clock advances, caregivers come and go, needs are drawn.
+    /// The clock advances, robots are re-paired with caregivers (if the scenario says so),
+    /// caregivers come and go, needs are drawn.
     Motivation,
     /// Robots see the caregiver and what is within reach.
     Perception,
@@ -50,6 +51,7 @@ pub fn schedule() -> Schedule {
     schedule.add_systems((
         (
             systems::advance_clock,
+            systems::repair,
             systems::update_presence,
             systems::draw_needs,
         )
