@@ -60,7 +60,7 @@ pub fn repair(world: &mut World) {
         return;
     };
     let step = world.resource::<Clock>().0;
-    if every == 0 || step % every != 0 {
+    if every == 0 || !step.is_multiple_of(every) {
         return;
     }
     let key = setup.conditions[rules.condition].key;
