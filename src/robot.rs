@@ -52,17 +52,20 @@ pub fn context_of(
     }
 }
 
-/// The object a gesture is aimed at: the one whose features the affordance perceptron scores
-/// highest for `need`, random among ties (reservoir sampling, so no buffer is needed).
+/// The object a gesture is aimed at: among the objects on the table (bit i of `on_table`; all
+/// of them when none is), the one whose features the affordance perceptron scores highest for
+/// `need`, random among ties (reservoir sampling, so no buffer is needed).
 pub fn aim<'a, R: Rng + ?Sized>(
     affordance: &Lms,
     need: u8,
     objects: impl Iterator<Item = &'a [f32]>,
+    on_table: u64,
     rng: &mut R,
 ) -> Option<u8> {
     let mut best: Option<(u8, f32)> = None;
     let mut ties = 0u32;
-    for (i, features) in objects.enumerate() {
+    let seen = |i: usize| on_table == 0 || i >= 64 || on_table & (1 << i) != 0;
+    for (i, features) in objects.enumerate().filter(|&(i, _)| seen(i)) {
         let score = affordance.score(features, usize::from(need));
         match best {
             Some((_, b)) if score < b => {}
@@ -141,17 +144,39 @@ mod tests {
         let mut rng = stream(1, 0, 0, Role::Robot, 0);
         for _ in 0..10 {
             assert_eq!(
-                aim(&net, 0, objects.iter().map(|o| &o[..]), &mut rng),
+                aim(&net, 0, objects.iter().map(|o| &o[..]), 0b11, &mut rng),
                 Some(1)
             );
         }
         let fresh = Lms::new(2, 2, 0.5);
         let picks: Vec<_> = (0..40)
-            .map(|_| aim(&fresh, 0, objects.iter().map(|o| &o[..]), &mut rng).unwrap())
+            .map(|_| aim(&fresh, 0, objects.iter().map(|o| &o[..]), 0b11, &mut rng).unwrap())
             .collect();
         assert!(
             picks.contains(&0) && picks.contains(&1),
             "untrained: random among ties"
+        );
+    }
+
+    #[test]
+    fn aim_skips_objects_off_the_table() {
+        let mut net = Lms::new(2, 1, 0.5);
+        let objects = [[1.0, 0.0], [0.0, 1.0]];
+        for _ in 0..50 {
+            net.train_one_hot(&objects[0], 0);
+        }
+        let mut rng = stream(1, 0, 0, Role::Robot, 0);
+        let all = || objects.iter().map(|o| &o[..]);
+        assert_eq!(aim(&net, 0, all(), 0b11, &mut rng), Some(0));
+        assert_eq!(
+            aim(&net, 0, all(), 0b10, &mut rng),
+            Some(1),
+            "the best is gone"
+        );
+        assert_eq!(
+            aim(&net, 0, all(), 0, &mut rng),
+            Some(0),
+            "nothing on the table: all count"
         );
     }
 

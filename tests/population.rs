@@ -176,3 +176,76 @@ fn reshuffling_deals_the_robots_out_again_in_even_blocks() {
     }
     assert!(changed, "three reshuffles kept the first blocks");
 }
+
+/// Words and actions with the caregiver away from the start: the robots must take.
+fn alone_with(population: &str) -> Arc<Setup> {
+    let src = std::fs::read_to_string("scenarios/paper_motor.ron")
+        .unwrap()
+        .replace(
+            "population: Population(robots: 1, caregivers: 1),",
+            population,
+        )
+        .replace(
+            "initially_present: true,\n            presence: [Leave(at: 71)],",
+            "initially_present: false,\n            presence: [],",
+        );
+    Arc::new(scenario::parse(Path::new("alone.ron"), &src).expect("valid scenario"))
+}
+
+#[test]
+fn a_taken_object_is_gone_for_the_others_on_a_shared_table() {
+    // Objects never come back within the run: on one shared table, the two robots can
+    // satisfy their needs six times between them at most, and each object is taken once.
+    let shared = alone_with(
+        "population: Population(robots: 2, caregivers: 1, table: Shared, in_use_steps: 10000),",
+    );
+    let mut world = new_world(shared, 0);
+    spawn_rep(&mut world, 0);
+    let mut tick = schedule();
+    let mut seen_gone = false;
+    for _ in 0..300 {
+        tick.run(&mut world);
+        let state = snapshot(&mut world);
+        for object in state.objects.iter().filter(|o| o.in_use.by.is_some()) {
+            let bit = 1u64 << object.id.index;
+            // The next step's perception of every robot no longer sees it.
+            seen_gone |= state.robots.iter().any(|r| r.percept.on_table & bit == 0);
+        }
+    }
+    let state = snapshot(&mut world);
+    let satisfied: usize = state
+        .robots
+        .iter()
+        .map(|r| r.history.0.iter().filter(|s| s.satisfied).count())
+        .sum();
+    assert!(satisfied <= 6, "{satisfied} successes from six objects");
+    assert!(
+        state.objects.iter().all(|o| o.in_use.by.is_some()),
+        "every object was taken in 300 steps"
+    );
+    assert!(seen_gone);
+
+    // Each robot its own table: both can use every object.
+    let own = alone_with(
+        "population: Population(robots: 2, caregivers: 1, table: PerRobot, in_use_steps: 10000),",
+    );
+    let mut world = new_world(own, 0);
+    spawn_rep(&mut world, 0);
+    let mut tick = schedule();
+    for _ in 0..300 {
+        tick.run(&mut world);
+    }
+    let state = snapshot(&mut world);
+    assert_eq!(state.objects.len(), 12);
+    for object in &state.objects {
+        let holder = state
+            .robots
+            .iter()
+            .find(|r| Some(r.entity) == object.in_use.by);
+        assert_eq!(
+            holder.map(|r| r.id.index),
+            object.id.owner,
+            "only its owner takes an object"
+        );
+    }
+}

@@ -400,6 +400,8 @@ pub(super) fn compile(s: &Scenario) -> Result<Setup, Problems> {
         memory: pop.memory,
         capacity: pop.capacity,
         pairing: pop.pairing,
+        table: pop.table,
+        in_use_steps: pop.in_use_steps,
         robot: RobotParams {
             position: Vec3::from(r.position),
             reach_radius: r.reach_radius,

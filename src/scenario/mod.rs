@@ -106,6 +106,21 @@ pub struct Population {
     pub capacity: u32,
     /// Who attends to whom over time.
     pub pairing: Pairing,
+    /// Whether each robot has its own copy of the objects or a repetition's robots share one
+    /// table.
+    pub table: Table,
+    /// Steps an object a robot obtained stays with it before it is back on the table
+    /// (0: it never leaves the table, and sharing it takes nothing from the others).
+    pub in_use_steps: u32,
+}
+
+/// Whose objects are on a table.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Table {
+    /// One table per repetition: an object a robot obtained is gone for the others while in use.
+    Shared,
+    /// Every robot has its own copy of every object.
+    PerRobot,
 }
 
 /// Who attends to whom over time.
@@ -129,6 +144,8 @@ impl Default for Population {
             memory: MemoryScope::Shared,
             capacity: 0,
             pairing: Pairing::Fixed,
+            table: Table::Shared,
+            in_use_steps: 0,
         }
     }
 }

@@ -1,6 +1,6 @@
 //! The validated form of a scenario, from which worlds are built.
 
-use super::{MemoryScope, Pairing};
+use super::{MemoryScope, Pairing, Table};
 use crate::caregiver::{Phrasebook, PresenceSchedule};
 use crate::lexicon::{Dictionary, Gesture, WordId};
 use glam::Vec3;
@@ -41,6 +41,10 @@ pub struct Setup {
     pub capacity: u32,
     /// Who attends to whom over time.
     pub pairing: Pairing,
+    /// Shared or per-robot objects.
+    pub table: Table,
+    /// Steps an obtained object stays away from the table (0: never leaves).
+    pub in_use_steps: u32,
     /// Robot parameters.
     pub robot: RobotParams,
     /// Caregiver parameters.

@@ -4,7 +4,8 @@ use crate::caregiver::{CaregiverMind, Stimulus};
 use crate::lexicon::{Gesture, WordKind};
 use crate::robot::Act;
 use crate::world::{
-    Attempt, Attention, Exchange, Feedback, Intent, Mind, Presence, RobotId, Rules, Stream, Wards,
+    Attempt, Attention, Exchange, Feedback, Intent, Mind, Percept, Presence, RobotId, Rules,
+    Stream, Wards,
 };
 use bevy_ecs::prelude::*;
 
@@ -16,7 +17,7 @@ use bevy_ecs::prelude::*;
 pub fn respond(
     rules: Res<Rules>,
     mut caregivers: Query<(&Presence, &Wards, &mut Mind, &mut Stream, &mut Attention)>,
-    mut robots: Query<(&RobotId, &Intent, &Attempt, &mut Exchange)>,
+    mut robots: Query<(&RobotId, &Intent, &Attempt, &Percept, &mut Exchange)>,
 ) {
     let setup = &rules.setup;
     let capacity = setup.capacity;
@@ -33,7 +34,7 @@ pub fn respond(
         let mut served = 0;
         for k in 0..count {
             let slot = (start + k) % count;
-            let Some(Ok((id, intent, attempt, mut exchange))) =
+            let Some(Ok((id, intent, attempt, percept, mut exchange))) =
                 wards.iter().nth(slot).map(|robot| robots.get_mut(robot))
             else {
                 continue;
@@ -75,6 +76,14 @@ pub fn respond(
                     }
                 }
                 Act::Idle => {}
+            }
+            // What is not on the table cannot be handed over.
+            if exchange
+                .given
+                .is_some_and(|o| percept.on_table & (1 << o) == 0)
+            {
+                exchange.given = None;
+                exchange.stimulus = None;
             }
         }
         attention.served += u64::from(served);

@@ -65,10 +65,12 @@ pub fn decide(
         let arm = memory.0.choose(row, epsilon, rng);
         let act = match repertoire.0[arm] {
             Arm::Word(word) => Act::Say(word),
-            Arm::Gesture(gesture) => match aim(&affordance.0, need, sight.objects(), rng) {
-                Some(target) => Act::Gesture(gesture, target),
-                None => Act::Idle,
-            },
+            Arm::Gesture(gesture) => {
+                match aim(&affordance.0, need, sight.objects(), percept.on_table, rng) {
+                    Some(target) => Act::Gesture(gesture, target),
+                    None => Act::Idle,
+                }
+            }
         };
         *intent = Intent {
             row: row as u16,

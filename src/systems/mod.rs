@@ -21,9 +21,11 @@ mod decision;
 mod learning;
 mod motivation;
 mod perception;
+mod table;
 
 pub use caregiver::{observe, respond};
 pub use decision::{act, decide};
 pub use learning::{learn, record, settle};
 pub use motivation::{advance_clock, draw_needs, repair, update_presence};
 pub use perception::perceive;
+pub use table::claim_objects;

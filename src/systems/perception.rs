@@ -1,8 +1,8 @@
 //! Perception stage: what each robot sees of its caregiver and its table.
 
 use crate::world::{
-    Body, CaredBy, Features, Percept, Position, Presence, SceneRevision, Sight, Surroundings,
-    Threading,
+    Body, CaredBy, Clock, Features, InUse, Percept, Position, Presence, Rules, SceneRevision,
+    Sight, Surroundings, Threading,
 };
 use bevy_ecs::prelude::*;
 
@@ -10,11 +10,16 @@ use bevy_ecs::prelude::*;
 /// within reach of the body and what they look like.
 pub fn perceive(
     threading: Res<Threading>,
+    rules: Res<Rules>,
+    clock: Res<Clock>,
     revision: Res<SceneRevision>,
     caregivers: Query<&Presence>,
-    objects: Query<(&Position, &Features)>,
+    objects: Query<(&Position, &Features, &InUse)>,
     mut robots: Query<(&CaredBy, &Body, &Surroundings, &mut Percept, &mut Sight)>,
 ) {
+    // Objects that leave the table come back with time, so then the table is looked at anew
+    // every step; otherwise only when something moved.
+    let every_step = rules.setup.in_use_steps > 0;
     each!(threading, robots, |(
         cared_by,
         body,
@@ -26,21 +31,25 @@ pub fn perceive(
         if percept.caregiver_present != present {
             percept.caregiver_present = present;
         }
-        if percept.revision != revision.0 {
+        if every_step || percept.revision != revision.0 {
             let reach2 = body.reach_radius * body.reach_radius;
-            let mut mask = 0u64;
+            let (mut on_table, mut within_reach) = (0u64, 0u64);
             sight.features.clear();
             for (i, &object) in surroundings.0.iter().enumerate() {
-                let Ok((position, features)) = objects.get(object) else {
+                let Ok((position, features, in_use)) = objects.get(object) else {
                     continue;
                 };
-                if position.0.distance_squared(body.position) <= reach2 {
-                    mask |= 1 << i;
+                if in_use.until <= clock.0 {
+                    on_table |= 1 << i;
+                    if position.0.distance_squared(body.position) <= reach2 {
+                        within_reach |= 1 << i;
+                    }
                 }
                 sight.stride = features.0.len();
                 sight.features.extend_from_slice(&features.0);
             }
-            percept.within_reach = mask;
+            percept.on_table = on_table;
+            percept.within_reach = within_reach;
             percept.revision = revision.0;
         }
     });

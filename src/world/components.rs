@@ -32,11 +32,14 @@ pub struct CaregiverId {
     pub index: u32,
 }
 
-/// Which repetition an object belongs to and its index on that table.
+/// Which repetition (and, on per-robot tables, which robot) an object belongs to and its
+/// index on that table.
 #[derive(Component, Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
 pub struct ObjectId {
     /// Repetition index, from 0.
     pub rep: u32,
+    /// The robot whose own table it is on; `None` on a shared table.
+    pub owner: Option<u32>,
     /// Object index (as in the scenario).
     pub index: u8,
 }
@@ -101,7 +104,9 @@ pub struct Wards(Vec<Entity>);
 pub struct Percept {
     /// Whether the caregiver is there.
     pub caregiver_present: bool,
-    /// Bit i set: object i is within reach.
+    /// Bit i set: object i is on the table (not in use by another robot).
+    pub on_table: u64,
+    /// Bit i set: object i is on the table and within reach.
     pub within_reach: u64,
     /// The scene revision `within_reach` was computed at.
     pub revision: u64,
@@ -226,6 +231,17 @@ pub struct Features(pub Vec<f32>);
 /// The need an object satisfies.
 #[derive(Component, Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Affords(pub u8);
+
+/// Who has an object off the table, and until when.
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct InUse {
+    /// The robot that has it.
+    pub by: Option<Entity>,
+    /// First step at which it is back on the table.
+    pub until: u32,
+    /// This step's strongest claim on it (the lowest robot id wins), cleared once settled.
+    pub claim: Option<(RobotId, Entity)>,
+}
 
 /// An object's position in the robot's frame, metres.
 #[derive(Component, Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

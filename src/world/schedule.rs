@@ -22,7 +22,8 @@ pub enum Stage {
     Action,
     /// Caregivers hand over objects and label gestures.
     Caregiver,
-    /// Rewards are settled and caregivers learn from the robots' feedback.
+    /// Contested objects are settled, rewards too, and caregivers learn from the robots'
+    /// feedback.
     Outcome,
     /// Robots update their Q-values, perceptrons and lexicons.
     Learning,
@@ -61,7 +62,7 @@ pub fn schedule() -> Schedule {
         systems::decide.in_set(Stage::Decision),
         systems::act.in_set(Stage::Action),
         systems::respond.in_set(Stage::Caregiver),
-        (systems::settle, systems::observe)
+        (systems::claim_objects, systems::settle, systems::observe)
             .chain()
             .in_set(Stage::Outcome),
         systems::learn.in_set(Stage::Learning),

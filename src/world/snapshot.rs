@@ -52,6 +52,7 @@ pub struct ObjectState {
     pub features: Features,
     pub affords: Affords,
     pub position: Position,
+    pub in_use: InUse,
 }
 
 /// A caregiver entity and its components.
@@ -148,16 +149,18 @@ pub fn snapshot(world: &mut World) -> WorldState {
             &Features,
             &Affords,
             &Position,
+            &InUse,
         )>()
         .iter(world)
         .map(
-            |(entity, id, name, features, affords, position)| ObjectState {
+            |(entity, id, name, features, affords, position, in_use)| ObjectState {
                 entity,
                 id: *id,
                 name: *name,
                 features: features.clone(),
                 affords: *affords,
                 position: *position,
+                in_use: *in_use,
             },
         )
         .collect();

@@ -7,7 +7,7 @@ use crate::lexicon::{Gesture, WordSet};
 use crate::lms::Lms;
 use crate::rng::{Role, stream};
 use crate::robot::{Act, Arm};
-use crate::scenario::{MemoryScope, Setup};
+use crate::scenario::{MemoryScope, Setup, Table};
 use bevy_ecs::prelude::*;
 use std::sync::Arc;
 
@@ -44,25 +44,30 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
     let rules = world.resource::<Rules>().clone();
     let setup = &rules.setup;
     let condition = &setup.conditions[rules.condition];
-    let objects: Vec<Entity> = setup
-        .objects
-        .iter()
-        .enumerate()
-        .map(|(i, o)| {
-            world
-                .spawn((
-                    ObjectId {
-                        rep,
-                        index: i as u8,
-                    },
-                    ObjectName(o.name),
-                    Features(o.features.clone()),
-                    Affords(o.affords),
-                    Position(o.position),
-                ))
-                .id()
-        })
-        .collect();
+    let table = |world: &mut World, owner: Option<u32>| -> Vec<Entity> {
+        setup
+            .objects
+            .iter()
+            .enumerate()
+            .map(|(i, o)| {
+                world
+                    .spawn((
+                        ObjectId {
+                            rep,
+                            owner,
+                            index: i as u8,
+                        },
+                        ObjectName(o.name),
+                        Features(o.features.clone()),
+                        Affords(o.affords),
+                        Position(o.position),
+                        InUse::default(),
+                    ))
+                    .id()
+            })
+            .collect()
+    };
+    let shared = (setup.table == Table::Shared).then(|| table(world, None));
     let caregivers: Vec<Entity> = (0..setup.caregivers)
         .map(|index| {
             world
@@ -116,6 +121,7 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
     let utterable = setup.proto_words.len() + setup.objects.len();
     (0..setup.robots)
         .map(|index| {
+            let objects = shared.clone().unwrap_or_else(|| table(world, Some(index)));
             let robot = world
                 .spawn((
                     (
@@ -126,10 +132,11 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                             position: setup.robot.position,
                             reach_radius: setup.robot.reach_radius,
                         },
-                        Surroundings(objects.clone()),
+                        Surroundings(objects),
                         CaredBy(caregivers[attended_by(index, setup.robots, setup.caregivers)]),
                         Percept {
                             caregiver_present: false,
+                            on_table: 0,
                             within_reach: 0,
                             revision: u64::MAX,
                         },
