@@ -11,14 +11,59 @@ use crate::scenario::{MemoryScope, Setup, Table};
 use bevy_ecs::prelude::*;
 use std::sync::Arc;
 
-/// Gives every robot's history room for the whole run. Done after spawning, so that the
-/// histories, written once per iteration, lie apart from the data the robots use every
-/// iteration, which then packs closely in memory.
-pub fn reserve_histories(world: &mut World) {
-    let iterations = world.resource::<Rules>().setup.iterations as usize;
+/// Lays the robots' heap data out kind by kind, in the robots' storage order, once all are
+/// spawned: a per-robot system then walks its kind of data as one stream through memory
+/// instead of hopping between each robot's allocations. Buffers that grow during the run get
+/// their room here (histories for the whole run). The old buffers are dropped only at the end,
+/// so that the new ones do not fall into their holes.
+pub fn pack_robots(world: &mut World) {
+    let setup = world.resource::<Rules>().setup.clone();
+    let contexts = 2 * setup.needs.len();
+    let features = setup.objects.len() * setup.objects[0].features.len();
+    let iterations = setup.iterations as usize;
+    let mut old_memory = Vec::new();
+    for mut memory in world.query::<&mut Memory>().iter_mut(world) {
+        let mut fresh = memory.0.clone();
+        fresh.reserve(contexts);
+        old_memory.push(std::mem::replace(&mut memory.0, fresh));
+    }
+    let mut old_sight = Vec::new();
+    for mut sight in world.query::<&mut Sight>().iter_mut(world) {
+        let mut fresh = Vec::with_capacity(features);
+        fresh.extend_from_slice(&sight.features);
+        old_sight.push(std::mem::replace(&mut sight.features, fresh));
+    }
+    let mut old_nets = Vec::new();
+    for mut net in world.query::<&mut Affordance>().iter_mut(world) {
+        let fresh = net.0.clone();
+        old_nets.push(std::mem::replace(&mut net.0, fresh));
+    }
+    for mut net in world.query::<&mut Naming>().iter_mut(world) {
+        let fresh = net.0.clone();
+        old_nets.push(std::mem::replace(&mut net.0, fresh));
+    }
+    let mut old_arms = Vec::new();
+    for mut repertoire in world.query::<&mut Repertoire>().iter_mut(world) {
+        let mut fresh = Vec::with_capacity(repertoire.0.capacity());
+        fresh.extend_from_slice(&repertoire.0);
+        old_arms.push(std::mem::replace(&mut repertoire.0, fresh));
+    }
+    let mut old_tables = Vec::new();
+    for mut surroundings in world.query::<&mut Surroundings>().iter_mut(world) {
+        let fresh = surroundings.0.clone();
+        old_tables.push(std::mem::replace(&mut surroundings.0, fresh));
+    }
+    let mut old_words = Vec::new();
+    for mut lexicon in world.query::<&mut Lexicon>().iter_mut(world) {
+        let fresh = lexicon.0.clone();
+        old_words.push(std::mem::replace(&mut lexicon.0, fresh));
+    }
     for mut history in world.query::<&mut History>().iter_mut(world) {
         history.0.reserve_exact(iterations);
     }
+    drop((
+        old_memory, old_sight, old_nets, old_arms, old_tables, old_words,
+    ));
 }
 
 /// The caregiver of robot `robot` among `robots` robots and `caregivers` caregivers: robots
