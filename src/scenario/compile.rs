@@ -1,7 +1,7 @@
 //! Validation of a parsed [`Scenario`] into the [`Setup`] that worlds are built from.
 
 use super::locate::Step::{self, Field, Index};
-use super::setup::{CaregiverParams, ConditionSetup, ObjectSetup, RobotParams, Setup};
+use super::setup::{CaregiverParams, ConditionSetup, ObjectSetup, Setup};
 use super::{Pairing, Presence, Scenario};
 use crate::caregiver::{Phrasebook, PresenceChange, PresenceSchedule};
 use crate::lexicon::{Dictionary, Gesture, WordKind};
@@ -402,19 +402,7 @@ pub(super) fn compile(s: &Scenario) -> Result<Setup, Problems> {
         pairing: pop.pairing,
         table: pop.table,
         in_use_steps: pop.in_use_steps,
-        robot: RobotParams {
-            position: Vec3::from(r.position),
-            reach_radius: r.reach_radius,
-            h: r.h,
-            epsilon: r.epsilon,
-            initial_q: r.initial_q,
-            new_word_q: r.new_word_q,
-            reward_success: r.reward_success,
-            reward_failure: r.reward_failure,
-            name_credit: r.name_credit,
-            affordance_rate: r.affordance_rate,
-            naming_rate: r.naming_rate,
-        },
+        robot: r.clone(),
         caregiver: CaregiverParams {
             h: c.h,
             gesture_prior: c.gesture_prior,

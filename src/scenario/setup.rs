@@ -1,6 +1,6 @@
 //! The validated form of a scenario, from which worlds are built.
 
-use super::{MemoryScope, Pairing, Table};
+use super::{MemoryScope, Pairing, Robot, Table};
 use crate::caregiver::{Phrasebook, PresenceSchedule};
 use crate::lexicon::{Dictionary, Gesture, WordId};
 use glam::Vec3;
@@ -45,8 +45,8 @@ pub struct Setup {
     pub table: Table,
     /// Steps an obtained object stays away from the table (0: never leaves).
     pub in_use_steps: u32,
-    /// Robot parameters.
-    pub robot: RobotParams,
+    /// Robot parameters, as the scenario gives them.
+    pub robot: Robot,
     /// Caregiver parameters.
     pub caregiver: CaregiverParams,
     /// The conditions, in file order.
@@ -64,33 +64,6 @@ pub struct ObjectSetup {
     pub features: Vec<f32>,
     /// Position in the robot's frame, metres.
     pub position: Vec3,
-}
-
-/// Robot parameters (see [`super::Robot`] for meanings and units).
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct RobotParams {
-    /// Shoulder position, metres.
-    pub position: Vec3,
-    /// Reach radius, metres.
-    pub reach_radius: f32,
-    /// Bandit h (>= 1).
-    pub h: f32,
-    /// Exploration probability.
-    pub epsilon: f32,
-    /// Initial Q range [min, max).
-    pub initial_q: (f32, f32),
-    /// Q of a new word.
-    pub new_word_q: f32,
-    /// Reward on success.
-    pub reward_success: f32,
-    /// Reward on failure.
-    pub reward_failure: f32,
-    /// Whether heard names inherit the credit of what obtained the object.
-    pub name_credit: bool,
-    /// Affordance perceptron rate.
-    pub affordance_rate: f32,
-    /// Naming perceptron rate.
-    pub naming_rate: f32,
 }
 
 /// Caregiver parameters.

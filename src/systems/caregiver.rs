@@ -34,8 +34,10 @@ pub fn respond(
         let mut served = 0;
         for k in 0..count {
             let slot = (start + k) % count;
-            let Some(Ok((id, intent, attempt, percept, mut exchange))) =
-                wards.iter().nth(slot).map(|robot| robots.get_mut(robot))
+            let Some(Ok((id, intent, attempt, percept, mut exchange))) = wards
+                .collection()
+                .get(slot)
+                .map(|&robot| robots.get_mut(robot))
             else {
                 continue;
             };

@@ -9,6 +9,7 @@ use crate::rng::{Role, stream};
 use crate::robot::{Act, Arm};
 use crate::scenario::{MemoryScope, Setup, Table};
 use bevy_ecs::prelude::*;
+use glam::Vec3;
 use std::sync::Arc;
 
 /// Lays the robots' heap data out kind by kind, in the robots' storage order, once all are
@@ -174,7 +175,7 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                         Stream(stream(setup.seed, condition.key, rep, Role::Robot, index)),
                         Motivation::default(),
                         Body {
-                            position: setup.robot.position,
+                            position: Vec3::from(setup.robot.position),
                             reach_radius: setup.robot.reach_radius,
                         },
                         Surroundings(objects),
