@@ -5,7 +5,7 @@ use crate::lexicon::{Gesture, WordKind};
 use crate::robot::Act;
 use crate::world::{
     Attempt, Attention, Exchange, Feedback, Intent, Mind, Percept, Presence, RobotId, Rules,
-    Stream, Wards,
+    Stream, Threading, Wards,
 };
 use bevy_ecs::prelude::*;
 
@@ -16,8 +16,9 @@ use bevy_ecs::prelude::*;
 /// goes on without a label.
 pub fn respond(
     rules: Res<Rules>,
+    threading: Res<Threading>,
     mut caregivers: Query<(&Presence, &Wards, &mut Mind, &mut Stream, &mut Attention)>,
-    mut robots: Query<(&RobotId, &Intent, &Attempt, &Percept, &mut Exchange)>,
+    robots: Query<(&RobotId, &Intent, &Attempt, &Percept, &mut Exchange)>,
 ) {
     let setup = &rules.setup;
     let capacity = setup.capacity;
@@ -28,16 +29,24 @@ pub fn respond(
             setup.caregiver.gesture_prior,
         )
     };
-    for (presence, wards, mut mind, mut rng, mut attention) in &mut caregivers {
+    each!(threading, caregivers, |(
+        presence,
+        wards,
+        mut mind,
+        mut rng,
+        mut attention,
+    )| {
         let count = wards.len();
         let start = attention.next as usize % count.max(1);
         let mut served = 0;
         for k in 0..count {
             let slot = (start + k) % count;
+            // SAFETY: a robot is in exactly one caregiver's `Wards` (`CaredBy` is a
+            // relationship), so no two caregivers reach the same robot's `Exchange`.
             let Some(Ok((id, intent, attempt, percept, mut exchange))) = wards
                 .collection()
                 .get(slot)
-                .map(|&robot| robots.get_mut(robot))
+                .map(|&robot| unsafe { robots.get_unchecked(robot) })
             else {
                 continue;
             };
@@ -90,23 +99,26 @@ pub fn respond(
         }
         attention.served += u64::from(served);
         attention.peak = attention.peak.max(served);
-    }
+    });
 }
 
 /// Each caregiver reads its robots' antennas: its bandit learns from the robot's reward, and
 /// after a success it names the object it gave.
 pub fn observe(
     rules: Res<Rules>,
+    threading: Res<Threading>,
     mut caregivers: Query<(&Presence, &Wards, &mut Mind)>,
-    mut robots: Query<(&RobotId, &Feedback, &mut Exchange)>,
+    robots: Query<(&RobotId, &Feedback, &mut Exchange)>,
 ) {
     let h = rules.setup.caregiver.h;
-    for (presence, wards, mut mind) in &mut caregivers {
+    each!(threading, caregivers, |(presence, wards, mut mind)| {
         if !presence.present {
-            continue;
+            return;
         }
-        for robot in wards.iter() {
-            let Ok((id, feedback, mut exchange)) = robots.get_mut(robot) else {
+        for &robot in wards.collection() {
+            // SAFETY: a robot is in exactly one caregiver's `Wards` (`CaredBy` is a
+            // relationship), so no two caregivers reach the same robot's `Exchange`.
+            let Ok((id, feedback, mut exchange)) = (unsafe { robots.get_unchecked(robot) }) else {
                 continue;
             };
             if let (Some(stimulus), Some(object)) = (exchange.stimulus, exchange.given) {
@@ -119,5 +131,5 @@ pub fn observe(
                 exchange.name_heard = exchange.given;
             }
         }
-    }
+    });
 }

@@ -5,7 +5,7 @@ use crate::rng::{Role, stream};
 use crate::scenario::Pairing;
 use crate::world::{
     CaredBy, CaregiverId, Clock, Drive, Feedback, Motivation, Need, Needs, Presence, RobotId,
-    Rules, Stream, attended_by,
+    Rules, Stream, Threading, attended_by,
 };
 use bevy_ecs::prelude::*;
 use rand::seq::SliceRandom;
@@ -29,25 +29,33 @@ pub fn update_presence(clock: Res<Clock>, mut caregivers: Query<&mut Presence>) 
 /// and sets the drive of its need entities.
 pub fn draw_needs(
     rules: Res<Rules>,
+    threading: Res<Threading>,
     mut robots: Query<(&mut Motivation, &Feedback, &mut Stream, &Needs)>,
-    mut needs: Query<(&Need, &mut Drive)>,
+    needs: Query<(&Need, &mut Drive)>,
 ) {
     let count = rules.setup.needs.len();
-    for (mut motivation, feedback, mut rng, my_needs) in &mut robots {
+    each!(threading, robots, |(
+        mut motivation,
+        feedback,
+        mut rng,
+        my_needs,
+    )| {
         if motivation.active.is_some() && !feedback.satisfied {
-            continue;
+            return;
         }
         let active = draw_need(count, &mut rng.0) as u8;
         let previous = motivation.active.replace(active);
         // Only the need that stops and the need that starts change their drive.
         for (index, level) in [(previous, 0.0), (Some(active), 1.0)] {
-            let entity = index.and_then(|i| my_needs.iter().nth(usize::from(i)));
-            if let Some(Ok((need, mut drive))) = entity.map(|e| needs.get_mut(e)) {
+            let entity = index.and_then(|i| my_needs.collection().get(usize::from(i)).copied());
+            // SAFETY: a need entity is linked to exactly one robot (`NeedOf` is a relationship),
+            // so no two robots, whichever threads visit them, reach the same `Drive`.
+            if let Some(Ok((need, mut drive))) = entity.map(|e| unsafe { needs.get_unchecked(e) }) {
                 debug_assert_eq!(Some(need.index), index);
                 drive.0 = level;
             }
         }
-    }
+    });
 }
 
 /// With [`Pairing::Reshuffle`], every `every` steps of the clock: each repetition's robots, in
