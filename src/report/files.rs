@@ -1,10 +1,11 @@
 //! Writing a run's files: `curves.csv`, the figure, and `summary.json` last and atomically.
 
 use super::plot::reward_figure;
-use super::summary::Report;
+use super::summary::{OrderedMap, Report};
 use crate::error::Error;
 use crate::experiment::Batch;
 use crate::scenario::Point;
+use serde::Serialize;
 use std::fmt::Write as _;
 use std::fs;
 use std::fs::File;
@@ -43,41 +44,56 @@ impl RunLog {
     /// waits and steps (one letter per iteration: its need, `a` for need 0, capital when the
     /// need was satisfied). A failed write is reported by [`RunLog::finish`].
     pub fn record(&self, point: &Point, condition: usize, batch: &Batch) {
+        #[derive(Serialize)]
+        struct Robot<'a> {
+            rep: u32,
+            robot: u32,
+            waits: u32,
+            words: Vec<&'a str>,
+            steps: String,
+        }
+        #[derive(Serialize)]
+        struct Line<'a> {
+            parameters: OrderedMap,
+            condition: &'a str,
+            robots: Vec<Robot<'a>>,
+        }
         let setup = &point.setup;
-        let robots: Vec<serde_json::Value> = batch
+        let robots = batch
             .robots
             .iter()
-            .map(|r| {
-                let steps: String = r
+            .map(|r| Robot {
+                rep: r.id.rep,
+                robot: r.id.index,
+                waits: r.waits,
+                words: r.words.iter().map(|&w| setup.dictionary.text(w)).collect(),
+                steps: r
                     .steps
                     .iter()
                     .map(|s| {
                         let letter = char::from(b'a' + s.need);
-                        if s.satisfied { letter.to_ascii_uppercase() } else { letter }
+                        if s.satisfied {
+                            letter.to_ascii_uppercase()
+                        } else {
+                            letter
+                        }
                     })
-                    .collect();
-                let words: Vec<&str> = r.words.iter().map(|&w| setup.dictionary.text(w)).collect();
-                serde_json::json!({
-                    "rep": r.id.rep, "robot": r.id.index, "waits": r.waits, "words": words, "steps": steps,
-                })
+                    .collect(),
             })
             .collect();
-        let parameters: serde_json::Map<String, serde_json::Value> = point
-            .parameters
-            .iter()
-            .map(|(f, v)| (f.clone(), serde_json::json!(v)))
-            .collect();
-        let line = serde_json::json!({
-            "parameters": parameters,
-            "condition": setup.conditions[condition].name,
-            "robots": robots,
-        });
+        let line = Line {
+            parameters: OrderedMap(point.parameters.clone()),
+            condition: &setup.conditions[condition].name,
+            robots,
+        };
+        let mut bytes = serde_json::to_vec(&line).expect("a run line always serializes");
+        bytes.push(b'\n');
         let mut guard = self
             .file
             .lock()
             .unwrap_or_else(|poisoned| poisoned.into_inner());
         let (file, failed) = &mut *guard;
-        if let Err(e) = writeln!(file, "{line}").and_then(|()| file.flush()) {
+        if let Err(e) = file.write_all(&bytes).and_then(|()| file.flush()) {
             failed.get_or_insert(e);
         }
     }
