@@ -108,3 +108,81 @@ pub(super) fn expand(s: &Scenario, axes: &[Axis]) -> Result<Vec<GridPoint>, Prob
     }
     Ok(points)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    fn base() -> Scenario {
+        let src = std::fs::read_to_string(
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper_control.ron"),
+        )
+        .expect("bundled scenario");
+        ron::from_str(&src).expect("bundled scenario parses")
+    }
+
+    fn axis(field: &str, values: &[f64]) -> Axis {
+        Axis {
+            field: field.into(),
+            values: values.to_vec(),
+        }
+    }
+
+    #[test]
+    fn the_grid_is_every_combination_first_axis_slowest() {
+        let axes = [
+            axis("population.capacity", &[1.0, 2.0]),
+            axis("robot.h", &[2.0, 4.0, 8.0]),
+        ];
+        let points = expand(&base(), &axes).unwrap();
+        assert_eq!(points.len(), 6);
+        let order: Vec<(f64, f64)> = points.iter().map(|(p, _)| (p[0].1, p[1].1)).collect();
+        assert_eq!(
+            order,
+            [
+                (1.0, 2.0),
+                (1.0, 4.0),
+                (1.0, 8.0),
+                (2.0, 2.0),
+                (2.0, 4.0),
+                (2.0, 8.0)
+            ]
+        );
+        let (_, last) = &points[5];
+        assert_eq!((last.population.capacity, last.robot.h), (2, 8.0));
+        assert_eq!(
+            expand(&base(), &[]).unwrap().len(),
+            1,
+            "no axis: the scenario itself"
+        );
+    }
+
+    #[test]
+    fn robots_per_caregiver_sets_the_caregivers() {
+        let mut s = base();
+        s.population.robots = 20;
+        let points = expand(
+            &s,
+            &[axis("population.robots_per_caregiver", &[1.0, 3.0, 20.0])],
+        )
+        .unwrap();
+        let caregivers: Vec<u32> = points
+            .iter()
+            .map(|(_, s)| s.population.caregivers)
+            .collect();
+        assert_eq!(caregivers, [20, 7, 1]);
+    }
+
+    #[test]
+    fn bad_axes_are_all_reported() {
+        let axes = [
+            axis("robot.colour", &[1.0]),
+            axis("reps", &[2.5]),
+            axis("robot.h", &[]),
+            axis("robot.h", &[1.0]),
+        ];
+        let problems = expand(&base(), &axes).unwrap_err();
+        assert_eq!(problems.len(), 4, "{problems:?}");
+    }
+}
