@@ -4,6 +4,7 @@
 
 use rand::{Rng, RngExt};
 use serde::{Deserialize, Serialize};
+use smallvec::SmallVec;
 
 /// The paper's update, Q <- (h-1)/h Q + R; under a constant reward R it converges to h R.
 #[inline]
@@ -46,7 +47,9 @@ pub fn argmax_random_tie<R: Rng + ?Sized>(values: &[f32], rng: &mut R) -> Option
 pub struct QTable {
     arms: usize,
     capacity: usize,
-    values: Vec<f32>,
+    /// Row-major values; a robot's usual table (a few contexts of ~20 arms) is stored inline,
+    /// so walking many robots' tables streams through memory.
+    values: SmallVec<[f32; 128]>,
 }
 
 impl QTable {
@@ -59,7 +62,7 @@ impl QTable {
         Self {
             arms,
             capacity,
-            values: Vec::new(),
+            values: SmallVec::new(),
         }
     }
 
@@ -152,7 +155,7 @@ impl Context {
 /// A Q-row per context; a new context starts as a copy of the most similar known one.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ContextualBandit {
-    contexts: Vec<Context>,
+    contexts: SmallVec<[Context; 8]>,
     table: QTable,
 }
 
@@ -160,7 +163,7 @@ impl ContextualBandit {
     /// A bandit with no context yet, `arms` arms and room for `capacity` arms.
     pub fn new(arms: usize, capacity: usize) -> Self {
         Self {
-            contexts: Vec::new(),
+            contexts: SmallVec::new(),
             table: QTable::new(arms, capacity),
         }
     }

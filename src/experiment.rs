@@ -184,7 +184,7 @@ fn collect_robots(setup: &Setup, world: &mut World) -> Vec<RobotResult> {
                 waits: waits.0,
                 words: lexicon.0.iter().collect(),
                 table: first.then(|| QTableDump {
-                    arms: repertoire.0.clone(),
+                    arms: repertoire.0.to_vec(),
                     rows: memory
                         .0
                         .contexts()

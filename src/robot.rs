@@ -7,6 +7,7 @@ use crate::lexicon::{Gesture, WordId, WordSet};
 use crate::lms::Lms;
 use rand::{Rng, RngExt};
 use serde::{Deserialize, Serialize};
+use smallvec::SmallVec;
 
 /// One column of the robot's Q-table: something it can do to obtain an object.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -16,6 +17,9 @@ pub enum Arm {
     /// Make this gesture at the object its affordance perceptron picks.
     Gesture(Gesture),
 }
+
+/// A robot's arms, stored inline for the usual repertoire (~20 arms).
+pub type Arms = SmallVec<[Arm; 24]>;
 
 /// What the robot does in one iteration.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -90,7 +94,7 @@ pub fn acquire(
     word: WordId,
     utterable: bool,
     lexicon: &mut WordSet,
-    arms: &mut Vec<Arm>,
+    arms: &mut Arms,
     memory: &mut ContextualBandit,
     q: f32,
 ) -> Option<usize> {
@@ -184,7 +188,7 @@ mod tests {
     fn acquiring_a_noun_adds_an_arm_once() {
         let mut memory = ContextualBandit::new(1, 3);
         memory.row_for(Context { bits: 1, width: 1 }, |r| r[0] = 0.5);
-        let (mut lexicon, mut arms) = (WordSet::with_words(8), vec![Arm::Word(0)]);
+        let (mut lexicon, mut arms) = (WordSet::with_words(8), Arms::from_slice(&[Arm::Word(0)]));
         assert_eq!(
             acquire(5, true, &mut lexicon, &mut arms, &mut memory, 0.0),
             Some(1)

@@ -7,7 +7,7 @@ use crate::caregiver::{CaregiverMemory, PresenceSchedule, Stimulus};
 use crate::lexicon::{Gesture, WordId, WordSet};
 use crate::lms::Lms;
 use crate::rng::AgentRng;
-use crate::robot::{Act, Arm};
+use crate::robot::{Act, Arms};
 use crate::scenario::Setup;
 use bevy_ecs::prelude::*;
 use glam::Vec3;
@@ -141,7 +141,7 @@ pub struct Memory(pub ContextualBandit);
 
 /// The robot's arms, one per Q-table column: proto-words, gestures, then acquired nouns.
 #[derive(Component, Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub struct Repertoire(pub Vec<Arm>);
+pub struct Repertoire(pub Arms);
 
 /// The grounded words the robot has acquired (nouns and verbs).
 #[derive(Component, Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]

@@ -6,7 +6,7 @@ use crate::caregiver::{CaregiverMemory, CaregiverMind};
 use crate::lexicon::{Gesture, WordSet};
 use crate::lms::Lms;
 use crate::rng::{Role, stream};
-use crate::robot::{Act, Arm};
+use crate::robot::{Act, Arm, Arms};
 use crate::scenario::{MemoryScope, Setup, Table};
 use bevy_ecs::prelude::*;
 use glam::Vec3;
@@ -43,12 +43,6 @@ pub fn pack_robots(world: &mut World) {
         let fresh = net.0.clone();
         old_nets.push(std::mem::replace(&mut net.0, fresh));
     }
-    let mut old_arms = Vec::new();
-    for mut repertoire in world.query::<&mut Repertoire>().iter_mut(world) {
-        let mut fresh = Vec::with_capacity(repertoire.0.capacity());
-        fresh.extend_from_slice(&repertoire.0);
-        old_arms.push(std::mem::replace(&mut repertoire.0, fresh));
-    }
     let mut old_tables = Vec::new();
     for mut surroundings in world.query::<&mut Surroundings>().iter_mut(world) {
         let fresh = surroundings.0.clone();
@@ -63,7 +57,7 @@ pub fn pack_robots(world: &mut World) {
         history.0.reserve_exact(iterations);
     }
     drop((
-        old_memory, old_sight, old_nets, old_arms, old_tables, old_words,
+        old_memory, old_sight, old_nets, old_tables, old_words,
     ));
 }
 
@@ -159,7 +153,7 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
     let mut memory = ContextualBandit::new(arms.len(), capacity);
     memory.reserve(2 * setup.needs.len());
     // Room for every noun, so that acquiring one never reallocates.
-    let mut repertoire = Vec::with_capacity(capacity);
+    let mut repertoire = Arms::with_capacity(capacity);
     repertoire.extend_from_slice(&arms);
     let features = setup.objects[0].features.len();
     let words = setup.dictionary.len();
