@@ -108,7 +108,7 @@ pub fn run_batch(
     for rep in reps {
         robots += world::spawn_rep(&mut world, rep).len() as u64;
     }
-    world::pack_robots(&mut world);
+    world::reserve_histories(&mut world);
     let threads = bevy_tasks::ComputeTaskPool::try_get().map_or(1, |pool| pool.thread_num());
     world.resource_mut::<Threading>().parallel = robots >= PARALLEL_ROBOTS && threads > 1;
     let mut schedule = world::schedule();

@@ -2,6 +2,7 @@
 //! [`WordId`]) and a robot's lexicon (the grounded words it has acquired).
 
 use serde::{Deserialize, Serialize};
+use smallvec::SmallVec;
 use std::fmt;
 
 /// A word's index in the [`Dictionary`].
@@ -123,14 +124,14 @@ impl Default for Dictionary {
 /// The set of grounded words a robot has acquired, as a bit set over [`WordId`]s.
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct WordSet {
-    bits: Vec<u64>,
+    bits: SmallVec<[u64; 2]>,
 }
 
 impl WordSet {
     /// An empty set with room for `words` words.
     pub fn with_words(words: usize) -> Self {
         Self {
-            bits: vec![0; words.div_ceil(64)],
+            bits: smallvec::smallvec![0; words.div_ceil(64)],
         }
     }
 

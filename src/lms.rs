@@ -2,6 +2,7 @@
 //! Δw_ij = ε V_i (y_j - ŷ_j), with ŷ_j = Σ_i w_ij V_i.
 
 use serde::{Deserialize, Serialize};
+use smallvec::SmallVec;
 
 /// Outputs are stored in lanes of this many, so that every update is a run of full lanes.
 const LANES: usize = 8;
@@ -18,7 +19,7 @@ pub struct Lms {
     rate: f32,
     /// Weights, input-major: `weights[i * stride + j]` links input i to output j, so that
     /// one input's contribution to every output is a contiguous run.
-    weights: Vec<f32>,
+    weights: SmallVec<[f32; 96]>,
 }
 
 impl Lms {
@@ -30,7 +31,7 @@ impl Lms {
             outputs,
             stride,
             rate,
-            weights: vec![0.0; inputs * stride],
+            weights: smallvec::smallvec![0.0; inputs * stride],
         }
     }
 

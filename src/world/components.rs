@@ -12,6 +12,7 @@ use crate::scenario::Setup;
 use bevy_ecs::prelude::*;
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
+use smallvec::SmallVec;
 use std::sync::Arc;
 
 /// Which repetition and which robot of it an entity is.
@@ -87,7 +88,7 @@ pub struct Body {
 
 /// The objects on the robot's table, in object-index order.
 #[derive(Component, Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub struct Surroundings(pub Vec<Entity>);
+pub struct Surroundings(pub SmallVec<[Entity; 8]>);
 
 /// A robot's link to the caregiver attending it.
 #[derive(Component, Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -119,7 +120,7 @@ pub struct Sight {
     /// Features per object.
     pub stride: usize,
     /// Every object's features, in object-index order.
-    pub features: Vec<f32>,
+    pub features: SmallVec<[f32; 64]>,
 }
 
 impl Sight {

@@ -9,4 +9,4 @@ mod spawn;
 pub use components::*;
 pub use schedule::{Stage, Tick, schedule};
 pub use snapshot::{WorldState, snapshot};
-pub use spawn::{attended_by, new_world, pack_robots, spawn_rep};
+pub use spawn::{attended_by, new_world, reserve_histories, spawn_rep};

@@ -12,53 +12,14 @@ use bevy_ecs::prelude::*;
 use glam::Vec3;
 use std::sync::Arc;
 
-/// Lays the robots' heap data out kind by kind, in the robots' storage order, once all are
-/// spawned: a per-robot system then walks its kind of data as one stream through memory
-/// instead of hopping between each robot's allocations. Buffers that grow during the run get
-/// their room here (histories for the whole run). The old buffers are dropped only at the end,
-/// so that the new ones do not fall into their holes.
-pub fn pack_robots(world: &mut World) {
-    let setup = world.resource::<Rules>().setup.clone();
-    let contexts = 2 * setup.needs.len();
-    let features = setup.objects.len() * setup.objects[0].features.len();
-    let iterations = setup.iterations as usize;
-    let mut old_memory = Vec::new();
-    for mut memory in world.query::<&mut Memory>().iter_mut(world) {
-        let mut fresh = memory.0.clone();
-        fresh.reserve(contexts);
-        old_memory.push(std::mem::replace(&mut memory.0, fresh));
-    }
-    let mut old_sight = Vec::new();
-    for mut sight in world.query::<&mut Sight>().iter_mut(world) {
-        let mut fresh = Vec::with_capacity(features);
-        fresh.extend_from_slice(&sight.features);
-        old_sight.push(std::mem::replace(&mut sight.features, fresh));
-    }
-    let mut old_nets = Vec::new();
-    for mut net in world.query::<&mut Affordance>().iter_mut(world) {
-        let fresh = net.0.clone();
-        old_nets.push(std::mem::replace(&mut net.0, fresh));
-    }
-    for mut net in world.query::<&mut Naming>().iter_mut(world) {
-        let fresh = net.0.clone();
-        old_nets.push(std::mem::replace(&mut net.0, fresh));
-    }
-    let mut old_tables = Vec::new();
-    for mut surroundings in world.query::<&mut Surroundings>().iter_mut(world) {
-        let fresh = surroundings.0.clone();
-        old_tables.push(std::mem::replace(&mut surroundings.0, fresh));
-    }
-    let mut old_words = Vec::new();
-    for mut lexicon in world.query::<&mut Lexicon>().iter_mut(world) {
-        let fresh = lexicon.0.clone();
-        old_words.push(std::mem::replace(&mut lexicon.0, fresh));
-    }
+/// Gives every robot's history room for the whole run, once all robots are spawned, so that
+/// the histories lie together, apart from the robots' components (whose usual contents are
+/// stored inline, so that per-robot systems stream through them).
+pub fn reserve_histories(world: &mut World) {
+    let iterations = world.resource::<Rules>().setup.iterations as usize;
     for mut history in world.query::<&mut History>().iter_mut(world) {
         history.0.reserve_exact(iterations);
     }
-    drop((
-        old_memory, old_sight, old_nets, old_tables, old_words,
-    ));
 }
 
 /// The caregiver of robot `robot` among `robots` robots and `caregivers` caregivers: robots
@@ -172,7 +133,7 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                             position: Vec3::from(setup.robot.position),
                             reach_radius: setup.robot.reach_radius,
                         },
-                        Surroundings(objects),
+                        Surroundings(objects.into_iter().collect()),
                         CaredBy(caregivers[attended_by(index, setup.robots, setup.caregivers)]),
                         Percept {
                             caregiver_present: false,
