@@ -77,7 +77,7 @@ impl CaregiverMind {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum CaregiverMemory {
     /// One mind shared by every robot attended.
-    Shared(CaregiverMind),
+    Shared(Box<CaregiverMind>),
     /// A mind per robot, keyed by the robot's index in its repetition.
     PerRobot(BTreeMap<u32, CaregiverMind>),
 }

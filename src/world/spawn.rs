@@ -82,11 +82,13 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                         index,
                     )),
                     Mind(match setup.memory {
-                        MemoryScope::Shared => CaregiverMemory::Shared(CaregiverMind::new(
-                            setup.dictionary.len(),
-                            setup.objects.len(),
-                            setup.caregiver.gesture_prior,
-                        )),
+                        MemoryScope::Shared => {
+                            CaregiverMemory::Shared(Box::new(CaregiverMind::new(
+                                setup.dictionary.len(),
+                                setup.objects.len(),
+                                setup.caregiver.gesture_prior,
+                            )))
+                        }
                         MemoryScope::PerRobot => CaregiverMemory::PerRobot(Default::default()),
                     }),
                     Attention::default(),
