@@ -45,12 +45,11 @@ static POPULATION: LazyLock<Setup> = LazyLock::new(|| {
 /// One world of `robots` robots and `robots / 10` caregivers, 300 iterations each.
 #[divan::bench(args = [100, 1_000, 10_000, 100_000], sample_count = 3, sample_size = 1)]
 fn population(bencher: Bencher, robots: u32) {
-    let setup = Arc::new(Setup {
-        robots,
-        caregivers: robots / 10,
-        reps: 1,
-        ..POPULATION.clone()
-    });
+    let mut setup = POPULATION.clone();
+    setup.population.robots = robots;
+    setup.population.caregivers = robots / 10;
+    setup.reps = 1;
+    let setup = Arc::new(setup);
     bencher
         .counter(ItemsCount::new(u64::from(robots * setup.iterations)))
         .bench(|| experiment::run(&setup, 1, 0, &|_| ()).expect("thread pool"));

@@ -51,7 +51,7 @@ pub enum Command {
 fn robot_iterations(setup: &Setup) -> u64 {
     u64::from(setup.reps)
         * u64::from(setup.iterations)
-        * u64::from(setup.robots)
+        * u64::from(setup.population.robots)
         * setup.conditions.len() as u64
 }
 
@@ -63,8 +63,8 @@ fn describe(setup: &Setup) -> String {
         setup.iterations,
         setup.seed,
         setup.window,
-        setup.robots,
-        setup.caregivers,
+        setup.population.robots,
+        setup.population.caregivers,
         setup.needs.join(", "),
         setup.proto_words.len(),
         setup

@@ -113,7 +113,7 @@ pub fn run_batch(
     world.resource_mut::<Threading>().parallel = robots >= PARALLEL_ROBOTS && threads > 1;
     let mut schedule = world::schedule();
     let iterations = u64::from(setup.iterations);
-    if setup.capacity == 0 {
+    if setup.population.capacity == 0 {
         // Nobody waits: every step is one iteration of every robot.
         for _ in 0..iterations {
             schedule.run(&mut world);

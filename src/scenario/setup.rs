@@ -1,6 +1,6 @@
 //! The validated form of a scenario, from which worlds are built.
 
-use super::{MemoryScope, Pairing, Robot, Table};
+use super::{Population, Robot};
 use crate::caregiver::{Phrasebook, PresenceSchedule};
 use crate::lexicon::{Dictionary, Gesture, WordId};
 use glam::Vec3;
@@ -31,20 +31,8 @@ pub struct Setup {
     pub verbs: [WordId; 4],
     /// The objects, by index.
     pub objects: Vec<ObjectSetup>,
-    /// Robots per repetition.
-    pub robots: u32,
-    /// Caregivers per repetition.
-    pub caregivers: u32,
-    /// Whether caregivers share one memory across their robots.
-    pub memory: MemoryScope,
-    /// Requests a caregiver answers per time step (0: no limit).
-    pub capacity: u32,
-    /// Who attends to whom over time.
-    pub pairing: Pairing,
-    /// Shared or per-robot objects.
-    pub table: Table,
-    /// Steps an obtained object stays away from the table (0: never leaves).
-    pub in_use_steps: u32,
+    /// Agents per repetition, their pairing, the caregivers' capacity and memory, the table.
+    pub population: Population,
     /// Robot parameters, as the scenario gives them.
     pub robot: Robot,
     /// Caregiver parameters.

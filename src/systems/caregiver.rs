@@ -21,7 +21,7 @@ pub fn respond(
     robots: Query<(&RobotId, &Intent, &Attempt, &Percept, &mut Exchange)>,
 ) {
     let setup = &rules.setup;
-    let capacity = setup.capacity;
+    let capacity = setup.population.capacity;
     let fresh = || {
         CaregiverMind::new(
             setup.dictionary.len(),

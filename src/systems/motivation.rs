@@ -64,7 +64,7 @@ pub fn draw_needs(
 pub fn repair(world: &mut World) {
     let rules = world.resource::<Rules>().clone();
     let setup = &rules.setup;
-    let Pairing::Reshuffle { every } = setup.pairing else {
+    let Pairing::Reshuffle { every } = setup.population.pairing else {
         return;
     };
     let step = world.resource::<Clock>().0;

@@ -19,7 +19,7 @@ pub fn perceive(
 ) {
     // Objects that leave the table come back with time, so then the table is looked at anew
     // every step; otherwise only when something moved.
-    let every_step = rules.setup.in_use_steps > 0;
+    let every_step = rules.setup.population.in_use_steps > 0;
     each!(threading, robots, |(
         cared_by,
         body,

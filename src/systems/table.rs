@@ -15,7 +15,7 @@ pub fn claim_objects(
     mut objects: Query<&mut InUse>,
     mut robots: Query<(Entity, &RobotId, &Surroundings, &mut Attempt, &mut Exchange)>,
 ) {
-    let steps = rules.setup.in_use_steps;
+    let steps = rules.setup.population.in_use_steps;
     if steps == 0 {
         return;
     }

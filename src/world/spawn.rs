@@ -68,8 +68,8 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
             })
             .collect()
     };
-    let shared = (setup.table == Table::Shared).then(|| table(world, None));
-    let caregivers: Vec<Entity> = (0..setup.caregivers)
+    let shared = (setup.population.table == Table::Shared).then(|| table(world, None));
+    let caregivers: Vec<Entity> = (0..setup.population.caregivers)
         .map(|index| {
             world
                 .spawn((
@@ -81,7 +81,7 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                         Role::Caregiver,
                         index,
                     )),
-                    Mind(match setup.memory {
+                    Mind(match setup.population.memory {
                         MemoryScope::Shared => {
                             CaregiverMemory::Shared(Box::new(CaregiverMind::new(
                                 setup.dictionary.len(),
@@ -122,7 +122,7 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
     let words = setup.dictionary.len();
     // Proto-words and nouns are interned first, so the naming outputs are word ids 0..utterable.
     let utterable = setup.proto_words.len() + setup.objects.len();
-    (0..setup.robots)
+    (0..setup.population.robots)
         .map(|index| {
             let objects = shared.clone().unwrap_or_else(|| table(world, Some(index)));
             let robot = world
@@ -136,7 +136,13 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                             reach_radius: setup.robot.reach_radius,
                         },
                         Surroundings(objects.into_iter().collect()),
-                        CaredBy(caregivers[attended_by(index, setup.robots, setup.caregivers)]),
+                        CaredBy(
+                            caregivers[attended_by(
+                                index,
+                                setup.population.robots,
+                                setup.population.caregivers,
+                            )],
+                        ),
                         Percept {
                             caregiver_present: false,
                             on_table: 0,
