@@ -150,9 +150,9 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
             let bar = if std::io::stderr().is_terminal() && total >= 1_000_000 {
                 let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
                 let template = if setups.len() > 1 {
-                    "{bar:40} {percent}% {human_pos}/{human_len} robot-iterations, {msg}, {eta} left"
+                    "{bar:40} {percent}% {human_pos}/{human_len} robot-iterations, {per_sec:0}, {msg}, {eta} left"
                 } else {
-                    "{bar:40} {percent}% {human_pos}/{human_len} robot-iterations, {eta} left"
+                    "{bar:40} {percent}% {human_pos}/{human_len} robot-iterations, {per_sec:0}, {eta} left"
                 };
                 if let Ok(style) = ProgressStyle::with_template(template) {
                     bar.set_style(style);
