@@ -2,6 +2,7 @@
 
 use crate::error::Error;
 use crate::experiment;
+use crate::kinematics::Body;
 use crate::report::{RunLog, human_summary, prepare_output, summarize_points, write_outputs};
 use crate::scenario::{self, Setup};
 use clap::{Parser, Subcommand};
@@ -45,6 +46,60 @@ pub enum Command {
         /// The scenario file (RON).
         scenario: PathBuf,
     },
+    /// Print the kinematic chains of a robot description (URDF): joints, axes, limits, and
+    /// each arm tip's zero-pose position and reach.
+    Robot {
+        /// The robot description (URDF).
+        urdf: PathBuf,
+    },
+}
+
+/// The chains of `body`: each with its movable joints (axis, limits); for arm tips (leaf links
+/// named `*tip*`) the zero-pose position and the reach, the distance from the chain's first
+/// movable joint (the shoulder) to the tip with every joint at zero.
+fn describe_body(body: &Body) -> String {
+    let mut out = format!(
+        "{}: {} links, {} joints\n",
+        body.name,
+        body.links.len(),
+        body.joints.len()
+    );
+    for chain in body.chains() {
+        let moving: Vec<usize> = chain
+            .joints
+            .iter()
+            .copied()
+            .filter(|&j| body.joints[j].kind.moves())
+            .collect();
+        out += &format!(
+            "chain to {} ({} movable joints)\n",
+            body.links[chain.tip],
+            moving.len()
+        );
+        for &j in &moving {
+            let joint = &body.joints[j];
+            let a = joint.axis;
+            out += &format!(
+                "  {:24} {:?} axis ({:.3}, {:.3}, {:.3}) limits {:.3} .. {:.3}\n",
+                joint.name, joint.kind, a.x, a.y, a.z, joint.lower, joint.upper
+            );
+        }
+        if body.links[chain.tip].contains("tip") {
+            let tip = body.forward(&chain, &[]).translation;
+            out += &format!(
+                "  tip at zero pose: ({:.4}, {:.4}, {:.4}) m\n",
+                tip.x, tip.y, tip.z
+            );
+            if let Some(&shoulder) = moving.first() {
+                let reach = (tip - body.joint_origin(shoulder)).length();
+                out += &format!(
+                    "  reach from {}: {reach:.4} m\n",
+                    body.joints[shoulder].name
+                );
+            }
+        }
+    }
+    out
 }
 
 /// Robot-iterations of a whole run of `setup`.
@@ -95,6 +150,18 @@ fn describe(setup: &Setup) -> String {
 /// Runs a parsed command line; returns the process exit code's error, if any.
 pub fn execute(cli: Cli) -> Result<(), Error> {
     match cli.command {
+        Command::Robot { urdf } => {
+            let text = std::fs::read_to_string(&urdf).map_err(|e| {
+                Error::Usage(format!(
+                    "{}: cannot read the robot description: {e}",
+                    urdf.display()
+                ))
+            })?;
+            let body = Body::from_urdf(&text)
+                .map_err(|e| Error::Usage(format!("{}: {e}", urdf.display())))?;
+            print!("{}", describe_body(&body));
+            Ok(())
+        }
         Command::Check { scenario } => {
             let points = scenario::load_plan(&scenario)?;
             if let Some(first) = points.first() {

@@ -11,6 +11,7 @@
 //! - [`caregiver`]: the virtual caregiver's bandit, presence and labels.
 //! - [`robot`]: the robot's decision and learning rules.
 //! - [`lexicon`]: words, gestures and grounded vocabularies.
+//! - [`kinematics`]: robot bodies from URDF, their chains, forward kinematics.
 //! - [`stats`]: moving averages (Eq. 4), convergence, Welch's t-test.
 //!
 //! The simulation:
@@ -30,6 +31,7 @@ pub mod caregiver;
 pub mod cli;
 pub mod error;
 pub mod experiment;
+pub mod kinematics;
 pub mod lexicon;
 pub mod lms;
 pub mod motivation;

@@ -527,3 +527,69 @@ fn a_sweep_cut_short_leaves_its_finished_runs_and_no_summary() {
         assert!(run["robots"].as_array().is_some_and(|r| !r.is_empty()));
     }
 }
+
+#[test]
+fn robot_prints_the_chains_of_a_description() {
+    let out = motorlex(&["robot", "assets/reachy_arm.urdf"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    assert!(
+        stdout.contains("chain to right_tip (7 movable joints)"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains(
+            "r_elbow_pitch            Revolute axis (0.000, 1.000, 0.000) limits -2.182 .. 0.000"
+        ),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("tip at zero pose: (0.0000, -0.2020, 0.3525) m"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("reach from r_shoulder_pitch: 0.6476 m"),
+        "{stdout}"
+    );
+}
+
+#[test]
+fn a_broken_robot_description_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let arm = std::fs::read_to_string("assets/reachy_arm.urdf").unwrap();
+    let cases = [
+        (
+            "malformed.urdf",
+            arm.replace("</robot>", ""),
+            "not a valid URDF",
+        ),
+        (
+            "unknown.urdf",
+            arm.replace("<child link=\"right_tip\"/>", "<child link=\"hand\"/>"),
+            "refers to link \"hand\"",
+        ),
+        (
+            "loop.urdf",
+            arm.replace(
+                "<parent link=\"r_gripper_thumb\"/>\n    <child link=\"right_tip\"/>",
+                "<parent link=\"r_gripper_thumb\"/>\n    <child link=\"r_forearm\"/>",
+            ),
+            "kinematic loop",
+        ),
+    ];
+    for (name, content, words) in cases {
+        let path = dir.path().join(name);
+        std::fs::write(&path, content).unwrap();
+        let out = motorlex(&["robot", path.to_str().unwrap()]);
+        let stderr = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {stderr}");
+        assert!(
+            stderr.starts_with(&format!("{}: ", path.display())) && stderr.contains(words),
+            "{name}: {stderr}"
+        );
+        assert!(!stderr.contains("panicked"));
+    }
+    let out = motorlex(&["robot", dir.path().join("none.urdf").to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("cannot read the robot description"));
+}

@@ -1,0 +1,366 @@
+//! Robot bodies from URDF: the tree of links and joints, its kinematic chains, and forward
+//! kinematics (f64, metres and radians).
+//!
+//! Pure code: no ECS. Meshes are ignored; only origins, axes and limits matter.
+
+use glam::{DAffine3, DQuat, DVec3, EulerRot};
+use std::collections::HashMap;
+use thiserror::Error;
+
+/// What a joint does.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JointKind {
+    /// Rotates about its axis within limits.
+    Revolute,
+    /// Rotates about its axis without limits.
+    Continuous,
+    /// Slides along its axis within limits.
+    Prismatic,
+    /// Does not move (also used for joint types motorlex does not drive: floating, planar).
+    Fixed,
+}
+
+impl JointKind {
+    /// Whether the joint has a degree of freedom.
+    pub fn moves(self) -> bool {
+        self != JointKind::Fixed
+    }
+}
+
+/// A joint of the tree.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Joint {
+    /// Its name in the URDF.
+    pub name: String,
+    /// What it does.
+    pub kind: JointKind,
+    /// Parent link index.
+    pub parent: usize,
+    /// Child link index.
+    pub child: usize,
+    /// Pose of the joint frame in the parent link frame (URDF origin xyz, rpy).
+    pub origin: DAffine3,
+    /// Unit axis in the joint frame.
+    pub axis: DVec3,
+    /// Lower limit (rad or m).
+    pub lower: f64,
+    /// Upper limit (rad or m).
+    pub upper: f64,
+}
+
+impl Joint {
+    /// The child frame in the parent frame at joint position `q`.
+    pub fn transform(&self, q: f64) -> DAffine3 {
+        let motion = match self.kind {
+            JointKind::Revolute | JointKind::Continuous => {
+                DAffine3::from_quat(DQuat::from_axis_angle(self.axis, q))
+            }
+            JointKind::Prismatic => DAffine3::from_translation(self.axis * q),
+            JointKind::Fixed => DAffine3::IDENTITY,
+        };
+        self.origin * motion
+    }
+}
+
+/// A kinematic chain: the joints from the root link to a leaf link, in order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Chain {
+    /// The leaf link's index.
+    pub tip: usize,
+    /// Indices of the joints from the root to the tip.
+    pub joints: Vec<usize>,
+}
+
+/// A robot body: links, the joints between them (a tree), and its root link.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Body {
+    /// The robot's name.
+    pub name: String,
+    /// Link names, by index.
+    pub links: Vec<String>,
+    /// The joints.
+    pub joints: Vec<Joint>,
+    /// Index of the root link (the one no joint moves).
+    pub root: usize,
+}
+
+/// Why a robot description cannot be used.
+#[derive(Debug, Error, PartialEq, Eq)]
+pub enum BodyError {
+    /// The text is not a URDF document.
+    #[error("not a valid URDF: {0}")]
+    Malformed(String),
+    /// A joint names a link that does not exist.
+    #[error("joint \"{joint}\" refers to link \"{link}\", which is not defined")]
+    UnknownLink {
+        /// The joint.
+        joint: String,
+        /// The missing link.
+        link: String,
+    },
+    /// A link has two parents, or the joints close a loop.
+    #[error("kinematic loop: link \"{0}\" is reached by more than one joint")]
+    Loop(String),
+    /// No link, or every link has a parent.
+    #[error("no root link: every link is some joint's child")]
+    NoRoot,
+    /// More than one link without a parent.
+    #[error("several root links: {}", .0.join(", "))]
+    SeveralRoots(Vec<String>),
+    /// A joint the caller asked for is not in the body.
+    #[error("no joint named \"{0}\"")]
+    UnknownJoint(String),
+}
+
+fn pose(xyz: [f64; 3], rpy: [f64; 3]) -> DAffine3 {
+    // URDF rpy: roll about x, then pitch about y, then yaw about z, all about fixed axes.
+    let rotation = DQuat::from_euler(EulerRot::ZYX, rpy[2], rpy[1], rpy[0]);
+    DAffine3::from_rotation_translation(rotation, DVec3::from(xyz))
+}
+
+impl Body {
+    /// Reads a URDF document.
+    pub fn from_urdf(text: &str) -> Result<Self, BodyError> {
+        let robot =
+            urdf_rs::read_from_string(text).map_err(|e| BodyError::Malformed(e.to_string()))?;
+        let links: Vec<String> = robot.links.iter().map(|l| l.name.clone()).collect();
+        let index: HashMap<&str, usize> = links
+            .iter()
+            .enumerate()
+            .map(|(i, n)| (n.as_str(), i))
+            .collect();
+        let find = |joint: &str, link: &str| {
+            index
+                .get(link)
+                .copied()
+                .ok_or_else(|| BodyError::UnknownLink {
+                    joint: joint.into(),
+                    link: link.into(),
+                })
+        };
+        let mut parent_of = vec![None; links.len()];
+        let mut joints = Vec::with_capacity(robot.joints.len());
+        for j in &robot.joints {
+            let (parent, child) = (
+                find(&j.name, &j.parent.link)?,
+                find(&j.name, &j.child.link)?,
+            );
+            if parent_of[child].replace(parent).is_some() || parent == child {
+                return Err(BodyError::Loop(links[child].clone()));
+            }
+            let kind = match j.joint_type {
+                urdf_rs::JointType::Revolute => JointKind::Revolute,
+                urdf_rs::JointType::Continuous => JointKind::Continuous,
+                urdf_rs::JointType::Prismatic => JointKind::Prismatic,
+                _ => JointKind::Fixed,
+            };
+            let axis = DVec3::from(j.axis.xyz.0)
+                .try_normalize()
+                .unwrap_or(DVec3::X);
+            let (lower, upper) = match kind {
+                JointKind::Continuous => (f64::NEG_INFINITY, f64::INFINITY),
+                _ => (j.limit.lower, j.limit.upper),
+            };
+            joints.push(Joint {
+                name: j.name.clone(),
+                kind,
+                parent,
+                child,
+                origin: pose(j.origin.xyz.0, j.origin.rpy.0),
+                axis,
+                lower,
+                upper,
+            });
+        }
+        let roots: Vec<usize> = (0..links.len())
+            .filter(|&l| parent_of[l].is_none())
+            .collect();
+        let root = match roots.as_slice() {
+            [] => return Err(BodyError::NoRoot),
+            [root] => *root,
+            several => {
+                return Err(BodyError::SeveralRoots(
+                    several.iter().map(|&l| links[l].clone()).collect(),
+                ));
+            }
+        };
+        // Every link must hang from the root: a cycle would leave its links unreached.
+        let mut reached = vec![false; links.len()];
+        let mut stack = vec![root];
+        while let Some(l) = stack.pop() {
+            reached[l] = true;
+            stack.extend(joints.iter().filter(|j| j.parent == l).map(|j| j.child));
+        }
+        if let Some(l) = reached.iter().position(|&r| !r) {
+            return Err(BodyError::Loop(links[l].clone()));
+        }
+        Ok(Self {
+            name: robot.name,
+            links,
+            joints,
+            root,
+        })
+    }
+
+    /// The joint named `name`.
+    pub fn joint(&self, name: &str) -> Result<usize, BodyError> {
+        self.joints
+            .iter()
+            .position(|j| j.name == name)
+            .ok_or_else(|| BodyError::UnknownJoint(name.into()))
+    }
+
+    /// The link named `name`, if any.
+    pub fn link(&self, name: &str) -> Option<usize> {
+        self.links.iter().position(|l| l == name)
+    }
+
+    /// The chain from the root to link `tip`.
+    pub fn chain_to(&self, tip: usize) -> Chain {
+        let mut joints = Vec::new();
+        let mut link = tip;
+        while let Some(j) = self.joints.iter().position(|j| j.child == link) {
+            joints.push(j);
+            link = self.joints[j].parent;
+        }
+        joints.reverse();
+        Chain { tip, joints }
+    }
+
+    /// Every chain from the root to a leaf link, in link order.
+    pub fn chains(&self) -> Vec<Chain> {
+        (0..self.links.len())
+            .filter(|&l| self.joints.iter().all(|j| j.parent != l) && l != self.root)
+            .map(|l| self.chain_to(l))
+            .collect()
+    }
+
+    /// The pose of `chain`'s tip in the root frame, with joint positions `q` for its joints
+    /// in order (missing values count as 0).
+    pub fn forward(&self, chain: &Chain, q: &[f64]) -> DAffine3 {
+        chain
+            .joints
+            .iter()
+            .enumerate()
+            .fold(DAffine3::IDENTITY, |pose, (k, &j)| {
+                pose * self.joints[j].transform(q.get(k).copied().unwrap_or(0.0))
+            })
+    }
+
+    /// The frame of joint `joint` (before its own motion) in the root frame, all joints at 0.
+    pub fn joint_origin(&self, joint: usize) -> DVec3 {
+        let parent = self.chain_to(self.joints[joint].parent);
+        (self.forward(&parent, &[]) * self.joints[joint].origin).translation
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::FRAC_PI_2;
+
+    const ARM: &str = include_str!("../assets/reachy_arm.urdf");
+
+    fn right_arm() -> (Body, Chain) {
+        let body = Body::from_urdf(ARM).unwrap();
+        let tip = body.link("right_tip").unwrap();
+        let chain = body.chain_to(tip);
+        (body, chain)
+    }
+
+    /// Joint positions for the right arm's chain with `name` at `q`, all others at 0.
+    fn with(body: &Body, chain: &Chain, name: &str, q: f64) -> Vec<f64> {
+        let j = body.joint(name).unwrap();
+        chain
+            .joints
+            .iter()
+            .map(|&k| if k == j { q } else { 0.0 })
+            .collect()
+    }
+
+    fn close(a: DVec3, b: DVec3) -> bool {
+        (a - b).length() < 1e-3
+    }
+
+    #[test]
+    fn forward_kinematics_meets_the_reachy_figures() {
+        let (body, chain) = right_arm();
+        let movable = chain
+            .joints
+            .iter()
+            .filter(|&&j| body.joints[j].kind.moves())
+            .count();
+        assert_eq!(
+            movable, 7,
+            "shoulder pitch, roll, arm yaw, elbow, forearm yaw, wrist pitch, roll"
+        );
+        let tip = |name, q| {
+            body.forward(&chain, &with(&body, &chain, name, q))
+                .translation
+        };
+        assert!(
+            close(tip("r_elbow_pitch", 0.0), DVec3::new(0.0, -0.202, 0.3525)),
+            "{}",
+            tip("r_elbow_pitch", 0.0)
+        );
+        assert!(close(
+            tip("r_shoulder_pitch", -FRAC_PI_2),
+            DVec3::new(0.6475, -0.202, 1.0)
+        ));
+        assert!(close(
+            tip("r_elbow_pitch", -FRAC_PI_2),
+            DVec3::new(0.3675, -0.202, 0.72)
+        ));
+        assert!((tip("r_shoulder_roll", -FRAC_PI_2).y + 0.8375).abs() < 1e-3);
+    }
+
+    #[test]
+    fn joints_keep_their_axes_and_limits() {
+        let (body, _) = right_arm();
+        let elbow = &body.joints[body.joint("r_elbow_pitch").unwrap()];
+        assert_eq!(
+            (elbow.kind, elbow.axis, elbow.lower, elbow.upper),
+            (JointKind::Revolute, DVec3::Y, -2.182, 0.0)
+        );
+        assert!(close(
+            body.joint_origin(body.joint("r_shoulder_pitch").unwrap()),
+            DVec3::new(0.0, -0.19, 1.0)
+        ));
+        assert!(
+            body.chains()
+                .iter()
+                .any(|c| body.links[c.tip] == "left_camera")
+        );
+    }
+
+    #[test]
+    fn broken_descriptions_are_refused() {
+        assert!(matches!(
+            Body::from_urdf("<robot name=\"x\"><link name=\"a\"></robot>"),
+            Err(BodyError::Malformed(_))
+        ));
+        let unknown = ARM.replace("<child link=\"right_tip\"/>", "<child link=\"nowhere\"/>");
+        assert!(matches!(
+            Body::from_urdf(&unknown),
+            Err(BodyError::UnknownLink { .. })
+        ));
+        let two_parents = ARM.replace(
+            "<parent link=\"r_gripper_thumb\"/>\n    <child link=\"right_tip\"/>",
+            "<parent link=\"r_gripper_thumb\"/>\n    <child link=\"r_forearm\"/>",
+        );
+        assert_eq!(
+            Body::from_urdf(&two_parents),
+            Err(BodyError::Loop("r_forearm".into()))
+        );
+        let cycle = "<robot name=\"c\"><link name=\"a\"/><link name=\"b\"/><link name=\"c\"/>\
+            <joint name=\"ab\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/></joint>\
+            <joint name=\"bc\" type=\"fixed\"><parent link=\"b\"/><child link=\"c\"/></joint>\
+            <joint name=\"cb\" type=\"fixed\"><parent link=\"c\"/><child link=\"b\"/></joint></robot>";
+        assert_eq!(Body::from_urdf(cycle), Err(BodyError::Loop("b".into())));
+        let (body, _) = right_arm();
+        assert_eq!(
+            body.joint("r_knee"),
+            Err(BodyError::UnknownJoint("r_knee".into()))
+        );
+    }
+}
