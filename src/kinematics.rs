@@ -346,7 +346,7 @@ impl Ik {
                 let joint = &body.joints[j];
                 let frame = pose * joint.origin;
                 axes[k] = (frame.matrix3 * joint.axis, frame.translation);
-                pose = pose * joint.transform(q[k]);
+                pose *= joint.transform(q[k]);
             }
             let error = target - pose.translation;
             if error.length() <= self.tolerance {
@@ -370,9 +370,9 @@ impl Ik {
                 jjt += glam::DMat3::from_cols(c * c.x, c * c.y, c * c.z);
             }
             let y = jjt.inverse() * error;
-            for k in 0..q.len() {
-                let joint = &body.joints[chain.joints[k]];
-                q[k] = (q[k] + column(k).dot(y)).clamp(joint.lower, joint.upper);
+            for (k, (value, &j)) in q.iter_mut().zip(&chain.joints).enumerate() {
+                let joint = &body.joints[j];
+                *value = (*value + column(k).dot(y)).clamp(joint.lower, joint.upper);
             }
         }
         (target - body.forward(chain, q).translation).length()
