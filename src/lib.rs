@@ -11,7 +11,8 @@
 //! - [`caregiver`]: the virtual caregiver's bandit, presence and labels.
 //! - [`robot`]: the robot's decision and learning rules.
 //! - [`lexicon`]: words, gestures and grounded vocabularies.
-//! - [`kinematics`]: robot bodies from URDF, their chains, forward kinematics.
+//! - [`kinematics`]: robot bodies from URDF, their chains, forward and inverse kinematics.
+//! - [`motion`]: gestures as minimum-jerk joint trajectories with their end-effector paths.
 //! - [`stats`]: moving averages (Eq. 4), convergence, Welch's t-test.
 //!
 //! The simulation:
@@ -34,6 +35,7 @@ pub mod experiment;
 pub mod kinematics;
 pub mod lexicon;
 pub mod lms;
+pub mod motion;
 pub mod motivation;
 pub mod report;
 pub mod rng;
