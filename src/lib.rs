@@ -14,6 +14,7 @@
 //! - [`kinematics`]: robot bodies from URDF, their chains, forward and inverse kinematics.
 //! - [`motion`]: gestures as minimum-jerk joint trajectories with their end-effector paths.
 //! - [`stats`]: moving averages (Eq. 4), convergence, Welch's t-test.
+//! - [`stereo`]: stereo cameras, disparity and depth estimates.
 //!
 //! The simulation:
 //! - [`scenario`]: the RON scenario schema and its validation.
@@ -42,5 +43,6 @@ pub mod rng;
 pub mod robot;
 pub mod scenario;
 pub mod stats;
+pub mod stereo;
 pub mod systems;
 pub mod world;
