@@ -112,6 +112,9 @@ pub enum BodyError {
     /// A joint the caller asked for is not in the body.
     #[error("no joint named \"{0}\"")]
     UnknownJoint(String),
+    /// A link the caller asked for is not in the body.
+    #[error("no link named \"{0}\"")]
+    NoLink(String),
 }
 
 fn pose(xyz: [f64; 3], rpy: [f64; 3]) -> DAffine3 {
