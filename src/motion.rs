@@ -25,7 +25,7 @@ impl Arm {
     pub fn new(body: &Body, tip: &str, gripper: &str) -> Result<Self, BodyError> {
         let tip = body
             .link(tip)
-            .ok_or_else(|| BodyError::UnknownJoint(tip.into()))?;
+            .ok_or_else(|| BodyError::NoLink(tip.into()))?;
         let chain = body.chain_to(tip);
         let joints = chain
             .joints
@@ -210,6 +210,20 @@ mod tests {
     }
 
     const CUP: DVec3 = DVec3::new(0.40, -0.30, 0.90);
+
+    #[test]
+    fn an_arm_needs_its_tip_and_gripper() {
+        let body = Body::from_urdf(include_str!("../assets/reachy_arm.urdf")).unwrap();
+        assert_eq!(
+            Arm::new(&body, "left_tip", "r_gripper"),
+            Err(BodyError::NoLink("left_tip".into()))
+        );
+        assert_eq!(
+            Arm::new(&body, "right_tip", "l_gripper"),
+            Err(BodyError::UnknownJoint("l_gripper".into()))
+        );
+        assert_eq!(reachy().1.dof(), 8);
+    }
 
     #[test]
     fn minimum_jerk_starts_and_ends_at_rest() {
