@@ -34,7 +34,7 @@ pub enum Command {
         /// Master seed (default: the file's own value).
         #[arg(long)]
         seed: Option<u64>,
-        /// Output folder (default: runs/<scenario name>).
+        /// Output folder (default: runs/NAME, with the scenario's name).
         #[arg(long)]
         out: Option<PathBuf>,
         /// Worker threads (default: all cores); results do not depend on it.
