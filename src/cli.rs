@@ -102,6 +102,13 @@ fn describe_body(body: &Body) -> String {
     out
 }
 
+/// Writes `text` to standard output; a closed pipe (`motorlex run ... | head`) ends the
+/// output quietly instead of failing.
+fn show(text: &str) {
+    use std::io::Write;
+    let _ = std::io::stdout().lock().write_all(text.as_bytes());
+}
+
 /// Robot-iterations of a whole run of `setup`.
 fn robot_iterations(setup: &Setup) -> u64 {
     u64::from(setup.reps)
@@ -159,27 +166,27 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
             })?;
             let body = Body::from_urdf(&text)
                 .map_err(|e| Error::Usage(format!("{}: {e}", urdf.display())))?;
-            print!("{}", describe_body(&body));
+            show(&describe_body(&body));
             Ok(())
         }
         Command::Check { scenario } => {
             let points = scenario::load_plan(&scenario)?;
             if let Some(first) = points.first() {
-                print!("{}", describe(&first.setup));
+                show(&describe(&first.setup));
             }
             if points.len() > 1 {
-                println!("  sweep of {} points:", points.len());
+                show(&format!("  sweep of {} points:\n", points.len()));
                 for point in &points {
                     let values: Vec<String> = point
                         .parameters
                         .iter()
                         .map(|(f, v)| format!("{f} = {v}"))
                         .collect();
-                    println!("    {}", values.join(", "));
+                    show(&format!("    {}\n", values.join(", ")));
                 }
             }
             let total: u64 = points.iter().map(|p| robot_iterations(&p.setup)).sum();
-            println!("  {total} robot-iterations in all");
+            show(&format!("  {total} robot-iterations in all\n"));
             Ok(())
         }
         Command::Run {
@@ -260,13 +267,13 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
                 .collect();
             let report = summarize_points(&described, &results);
             write_outputs(&dir, &report)?;
-            print!("{}", human_summary(&report.summary));
-            println!(
-                "\n{total} robot-iterations in {:.3} s ({:.1} M/s); results in {}",
+            show(&human_summary(&report.summary));
+            show(&format!(
+                "\n{total} robot-iterations in {:.3} s ({:.1} M/s); results in {}\n",
                 elapsed.as_secs_f64(),
                 total as f64 / elapsed.as_secs_f64().max(1e-9) / 1e6,
                 dir.display()
-            );
+            ));
             Ok(())
         }
     }

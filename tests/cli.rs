@@ -593,3 +593,31 @@ fn a_broken_robot_description_is_refused() {
     assert_eq!(out.status.code(), Some(2));
     assert!(text(&out.stderr).contains("cannot read the robot description"));
 }
+
+#[test]
+fn a_closed_output_pipe_ends_quietly() {
+    // `motorlex run ... | head -1` closes the pipe before the summary is written.
+    let dir = tempfile::tempdir().unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_motorlex"))
+        .args([
+            "run",
+            "scenarios/paper_control.ron",
+            "--reps",
+            "2",
+            "--out",
+            dir.path().to_str().unwrap(),
+        ])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    assert!(
+        !text(&out.stderr).contains("panicked"),
+        "{}",
+        text(&out.stderr)
+    );
+    assert_eq!(out.status.code(), Some(0));
+    assert!(dir.path().join("summary.json").exists());
+}

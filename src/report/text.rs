@@ -34,13 +34,18 @@ pub fn human_summary(summary: &Summary) -> String {
         if !title.is_empty() {
             let _ = writeln!(out, "{title}");
         }
-        write_conditions(&mut out, conditions, summary.points.is_empty());
+        write_conditions(
+            &mut out,
+            conditions,
+            summary.points.is_empty(),
+            summary.reps,
+        );
         write_tests(&mut out, tests);
     }
     out
 }
 
-fn write_conditions(out: &mut String, conditions: &[ConditionSummary], tables: bool) {
+fn write_conditions(out: &mut String, conditions: &[ConditionSummary], tables: bool, reps: u32) {
     for c in conditions {
         let _ = writeln!(
             out,
@@ -72,7 +77,8 @@ fn write_conditions(out: &mut String, conditions: &[ConditionSummary], tables: b
             dist(&v.verbs)
         );
         let population = &c.population;
-        if population.robots > 1 {
+        // More than one robot per repetition: how they shared their caregivers.
+        if population.robots > reps as usize {
             let _ = writeln!(
                 out,
                 "  population: {} robots; waits {:.1} steps on average; caregivers answer {:.2} requests per step (peak {})",
