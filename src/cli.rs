@@ -132,7 +132,14 @@ fn describe(setup: &Setup) -> String {
         setup
             .objects
             .iter()
-            .map(|o| setup.dictionary.text(o.name))
+            .map(|o| {
+                let name = setup.dictionary.text(o.name);
+                if o.reachable {
+                    name.to_owned()
+                } else {
+                    format!("{name} (out of reach)")
+                }
+            })
             .collect::<Vec<_>>()
             .join(", "),
     );

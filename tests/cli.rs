@@ -15,9 +15,19 @@ fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()
 }
 
+/// A bundled scenario's text, its robot body named by an absolute path so that the text can
+/// be written anywhere.
+fn bundled(file: &str) -> String {
+    let body = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/reachy_arm.urdf");
+    std::fs::read_to_string(file).unwrap().replace(
+        "\"../assets/reachy_arm.urdf\"",
+        &format!("{:?}", body.display().to_string()),
+    )
+}
+
 /// The paper's control scenario with `from` replaced by `to` (exactly once), written to `dir`.
 fn variant(dir: &Path, name: &str, from: &str, to: &str) -> PathBuf {
-    let src = std::fs::read_to_string("scenarios/paper_control.ron").unwrap();
+    let src = bundled("scenarios/paper_control.ron");
     assert_eq!(src.matches(from).count(), 1, "{from:?} must occur once");
     let path = dir.join(name);
     std::fs::write(&path, src.replace(from, to)).unwrap();
@@ -79,7 +89,7 @@ fn unknown_field() {
 fn missing_required_field() {
     let dir = tempfile::tempdir().unwrap();
     let path = variant(dir.path(), "missing.ron", "    iterations: 300,\n", "");
-    assert_rejected(&path, "48:1", "missing field named `iterations`");
+    assert_rejected(&path, "49:1", "missing field named `iterations`");
 }
 
 #[test]
@@ -117,7 +127,7 @@ fn window_larger_than_the_run() {
 #[test]
 fn empty_vocabulary() {
     let dir = tempfile::tempdir().unwrap();
-    let src = std::fs::read_to_string("scenarios/paper_control.ron").unwrap();
+    let src = bundled("scenarios/paper_control.ron");
     let start = src.find("proto_words: [").unwrap() + "proto_words: [".len();
     let end = start + src[start..].find(']').unwrap();
     let path = variant(dir.path(), "empty.ron", &src[start - 1..=end], "[]");
@@ -140,7 +150,7 @@ fn several_problems_are_all_reported() {
     let path = variant(dir.path(), "two.ron", "window: 50", "window: 0");
     let src = std::fs::read_to_string(&path)
         .unwrap()
-        .replace("reach_radius: 0.6", "reach_radius: -1.0");
+        .replace("epsilon: 0.0", "epsilon: 2.0");
     std::fs::write(&path, src).unwrap();
     let out = motorlex(&["check", path.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
@@ -330,8 +340,7 @@ fn a_large_world_is_identical_across_thread_counts() {
     // 5,000 robots in one world: past the size where per-robot systems run in parallel.
     const { assert!(5_000 >= motorlex::experiment::PARALLEL_ROBOTS) };
     let dir = tempfile::tempdir().unwrap();
-    let src = std::fs::read_to_string("scenarios/population_100k.ron")
-        .unwrap()
+    let src = bundled("scenarios/population_100k.ron")
         .replace(
             "robots: 100000, caregivers: 10000",
             "robots: 5000, caregivers: 500",
@@ -448,12 +457,10 @@ fn a_sweep_reports_every_grid_point_and_streams_its_runs() {
 #[test]
 fn a_bad_sweep_field_is_located() {
     let dir = tempfile::tempdir().unwrap();
-    let src = std::fs::read_to_string("scenarios/population_caregiver_load.ron")
-        .unwrap()
-        .replace(
-            "\"population.robots_per_caregiver\"",
-            "\"population.colour\"",
-        );
+    let src = bundled("scenarios/population_caregiver_load.ron").replace(
+        "\"population.robots_per_caregiver\"",
+        "\"population.colour\"",
+    );
     let path = dir.path().join("sweep.ron");
     std::fs::write(&path, src).unwrap();
     let out = motorlex(&["check", path.to_str().unwrap()]);
@@ -464,8 +471,7 @@ fn a_bad_sweep_field_is_located() {
             && stderr.contains("\"population.colour\" cannot be swept"),
         "{stderr}"
     );
-    let bad_value = std::fs::read_to_string("scenarios/population_caregiver_load.ron")
-        .unwrap()
+    let bad_value = bundled("scenarios/population_caregiver_load.ron")
         .replace("values: [1, 2, 5, 10, 20]", "values: [1, 2.5]");
     std::fs::write(&path, bad_value).unwrap();
     let out = motorlex(&["check", path.to_str().unwrap()]);
@@ -620,4 +626,57 @@ fn a_closed_output_pipe_ends_quietly() {
     );
     assert_eq!(out.status.code(), Some(0));
     assert!(dir.path().join("summary.json").exists());
+}
+
+#[test]
+fn a_scenario_names_a_body_that_must_exist() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing = variant(
+        dir.path(),
+        "missing.ron",
+        "reachy_arm.urdf\"",
+        "nobody.urdf\"",
+    );
+    assert_rejected(&missing, "23:15", "cannot read the robot description");
+    let tip = variant(
+        dir.path(),
+        "tip.ron",
+        "arm_tip: \"right_tip\"",
+        "arm_tip: \"left_tip\"",
+    );
+    assert_rejected(&tip, "24:18", "no link named \"left_tip\"");
+    let gripper = variant(
+        dir.path(),
+        "gripper.ron",
+        "gripper: \"r_gripper\"",
+        "gripper: \"claw\"",
+    );
+    assert_rejected(&gripper, "25:18", "no joint named \"claw\"");
+    let broken = dir.path().join("broken.urdf");
+    std::fs::write(&broken, "<robot name=\"x\"><link name=\"a\">").unwrap();
+    let body = format!("{:?}", broken.display().to_string());
+    let src = std::fs::read_to_string("scenarios/paper_control.ron")
+        .unwrap()
+        .replace("\"../assets/reachy_arm.urdf\"", &body);
+    let path = dir.path().join("broken.ron");
+    std::fs::write(&path, src).unwrap();
+    assert_rejected(&path, "23:15", "not a valid URDF");
+}
+
+#[test]
+fn check_marks_objects_out_of_reach() {
+    let dir = tempfile::tempdir().unwrap();
+    let far = variant(
+        dir.path(),
+        "far.ron",
+        "position: (0.40, -0.45, 0.90)",
+        "position: (0.95, -0.45, 0.90)",
+    );
+    let out = motorlex(&["check", far.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stdout).contains("objects: cup (out of reach), milk, apple"),
+        "{}",
+        text(&out.stdout)
+    );
 }

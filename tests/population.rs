@@ -16,7 +16,8 @@ fn control_with(population: &str, reps: u32) -> Arc<Setup> {
             "population: Population(robots: 1, caregivers: 1),",
             population,
         );
-    let mut setup = scenario::parse(Path::new("population.ron"), &src).expect("valid scenario");
+    let mut setup =
+        scenario::parse(Path::new("scenarios/population.ron"), &src).expect("valid scenario");
     setup.reps = reps;
     Arc::new(setup)
 }
@@ -189,7 +190,7 @@ fn alone_with(population: &str) -> Arc<Setup> {
             "initially_present: true,\n            presence: [Leave(at: 71)],",
             "initially_present: false,\n            presence: [],",
         );
-    Arc::new(scenario::parse(Path::new("alone.ron"), &src).expect("valid scenario"))
+    Arc::new(scenario::parse(Path::new("scenarios/alone.ron"), &src).expect("valid scenario"))
 }
 
 #[test]
@@ -247,5 +248,39 @@ fn a_taken_object_is_gone_for_the_others_on_a_shared_table() {
             object.id.owner,
             "only its owner takes an object"
         );
+    }
+}
+
+#[test]
+fn an_object_beyond_the_arm_cannot_be_taken() {
+    let far = alone_with("population: Population(robots: 1, caregivers: 1),");
+    let src = std::fs::read_to_string("scenarios/paper_motor.ron")
+        .unwrap()
+        .replace(
+            "position: (0.40, -0.45, 0.90)",
+            "position: (0.95, -0.45, 0.90)",
+        )
+        .replace(
+            "initially_present: true,\n            presence: [Leave(at: 71)],",
+            "initially_present: false,\n            presence: [],",
+        );
+    let setup =
+        Arc::new(scenario::parse(Path::new("scenarios/far.ron"), &src).expect("valid scenario"));
+    assert!(!setup.objects[0].reachable && setup.objects[1..].iter().all(|o| o.reachable));
+    assert!(far.objects.iter().all(|o| o.reachable));
+    let mut world = new_world(setup, 0);
+    spawn_rep(&mut world, 0);
+    let mut tick = schedule();
+    for _ in 0..300 {
+        tick.run(&mut world);
+        let state = snapshot(&mut world);
+        let robot = &state.robots[0];
+        assert_eq!(robot.body.reachable, 0b111110);
+        assert_eq!(
+            robot.percept.within_reach & 1,
+            0,
+            "the cup is never within reach"
+        );
+        assert_ne!(robot.attempt.taken, Some(0), "nor ever taken");
     }
 }

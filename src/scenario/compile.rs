@@ -4,9 +4,12 @@ use super::locate::Step::{self, Field, Index};
 use super::setup::{CaregiverParams, ConditionSetup, ObjectSetup, Setup};
 use super::{Pairing, Presence, Scenario};
 use crate::caregiver::{Phrasebook, PresenceChange, PresenceSchedule};
+use crate::kinematics::{Body, BodyError, Ik};
 use crate::lexicon::{Dictionary, Gesture, WordKind};
+use crate::motion::Arm;
 use crate::rng::name_key;
 use glam::Vec3;
+use std::path::Path;
 
 type Problems = Vec<(Vec<Step<'static>>, String)>;
 
@@ -29,8 +32,52 @@ fn duplicates<'a>(names: impl Iterator<Item = &'a str>) -> Vec<(usize, &'a str)>
         .collect()
 }
 
-/// Validates `s`, returning every problem with the path of the offending value.
-pub(super) fn compile(s: &Scenario) -> Result<Setup, Problems> {
+/// The robot's body and arm, from the URDF the scenario names (relative to the scenario file).
+fn load_arm(r: &super::Robot, scenario_path: &Path, p: &mut Problems) -> Option<(Body, Arm)> {
+    let path = scenario_path
+        .parent()
+        .unwrap_or(Path::new(""))
+        .join(&r.body);
+    let text = match std::fs::read_to_string(&path) {
+        Ok(text) => text,
+        Err(e) => {
+            p.push((
+                vec![Field("robot"), Field("body")],
+                format!("cannot read the robot description {}: {e}", path.display()),
+            ));
+            return None;
+        }
+    };
+    let body = match Body::from_urdf(&text) {
+        Ok(body) => body,
+        Err(e) => {
+            p.push((
+                vec![Field("robot"), Field("body")],
+                format!("{}: {e}", path.display()),
+            ));
+            return None;
+        }
+    };
+    match Arm::new(&body, &r.arm_tip, &r.gripper) {
+        Ok(arm) => Some((body, arm)),
+        Err(e) => {
+            let field = if matches!(e, BodyError::NoLink(_)) {
+                "arm_tip"
+            } else {
+                "gripper"
+            };
+            p.push((
+                vec![Field("robot"), Field(field)],
+                format!("{}: {e}", path.display()),
+            ));
+            None
+        }
+    }
+}
+
+/// Validates `s` (read from `scenario_path`), returning every problem with the path of the
+/// offending value.
+pub(super) fn compile(s: &Scenario, scenario_path: &Path) -> Result<Setup, Problems> {
     let mut p = Problems::new();
     check(
         &mut p,
@@ -213,12 +260,7 @@ pub(super) fn compile(s: &Scenario) -> Result<Setup, Problems> {
 
     let r = &s.robot;
     let at = |f| vec![Field("robot"), Field(f)];
-    check(
-        &mut p,
-        r.reach_radius >= 0.0 && r.reach_radius.is_finite(),
-        at("reach_radius"),
-        || "reach_radius must be a distance >= 0".into(),
-    );
+    let arm = load_arm(r, scenario_path, &mut p);
     check(&mut p, r.h >= 1.0 && r.h.is_finite(), at("h"), || {
         format!("h must be at least 1, not {}", r.h)
     });
@@ -362,6 +404,10 @@ pub(super) fn compile(s: &Scenario) -> Result<Setup, Problems> {
                 .unwrap_or_default() as u8,
             features: o.features.clone(),
             position: Vec3::from(o.position),
+            reachable: arm.as_ref().is_some_and(|(body, arm)| {
+                let at = Vec3::from(o.position).as_dvec3();
+                Ik::default().solve(body, &arm.chain, at, &[]).is_ok()
+            }),
         })
         .collect::<Vec<_>>();
     let verbs = Gesture::ALL.map(|g| dictionary.intern(g.verb(), WordKind::Verb(g)));

@@ -164,10 +164,14 @@ pub enum MemoryScope {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Robot {
-    /// Where the robot's shoulder is, metres.
-    pub position: (f32, f32, f32),
-    /// Reach radius from `position`, metres: an object farther away cannot be held or taken.
-    pub reach_radius: f32,
+    /// The robot's body: a URDF file, relative to the scenario file. Objects' positions are in
+    /// its root frame; an object its arm cannot reach (inverse kinematics) cannot be held,
+    /// given or taken.
+    pub body: String,
+    /// The link at the end of the arm that gestures move.
+    pub arm_tip: String,
+    /// The arm's gripper joint.
+    pub gripper: String,
     /// The bandit's h of Eq. 2 (>= 1): values converge to h times the reward.
     pub h: f32,
     /// Probability of a uniformly random word or gesture instead of the greedy one (0..=1).
@@ -192,8 +196,9 @@ pub struct Robot {
 impl Default for Robot {
     fn default() -> Self {
         Self {
-            position: (0.0, 0.0, 0.0),
-            reach_radius: 0.6,
+            body: "../assets/reachy_arm.urdf".to_owned(),
+            arm_tip: "right_tip".to_owned(),
+            gripper: "r_gripper".to_owned(),
             h: 4.0,
             epsilon: 0.0,
             initial_q: (0.0, 1.0),
@@ -301,7 +306,7 @@ pub fn load(path: &Path) -> Result<Setup, Diagnostics> {
 pub fn parse(path: &Path, src: &str) -> Result<Setup, Diagnostics> {
     let scenario = syntax(path, src)?;
     plan_of(path, src, &scenario)?;
-    compile::compile(&scenario).map_err(|p| located(path, src, p, ""))
+    compile::compile(&scenario, path).map_err(|p| located(path, src, p, ""))
 }
 
 /// Reads a scenario file and validates every point of its sweep (one point without a sweep).
@@ -335,7 +340,8 @@ fn plan_of(path: &Path, src: &str, scenario: &Scenario) -> Result<Vec<Point>, Di
                     .collect();
                 format!("at sweep point {}: ", values.join(", "))
             };
-            let setup = compile::compile(&point).map_err(|p| located(path, src, p, &context))?;
+            let setup =
+                compile::compile(&point, path).map_err(|p| located(path, src, p, &context))?;
             Ok(Point { parameters, setup })
         })
         .collect()

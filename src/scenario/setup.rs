@@ -48,6 +48,8 @@ pub struct ObjectSetup {
     pub name: WordId,
     /// Index of the need it satisfies.
     pub affords: u8,
+    /// Whether the robot's arm can reach it (inverse kinematics to its position).
+    pub reachable: bool,
     /// Visual features.
     pub features: Vec<f32>,
     /// Position in the robot's frame, metres.

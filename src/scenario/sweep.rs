@@ -5,14 +5,13 @@ use super::locate::Step::{self, Field, Index};
 use super::{Axis, Scenario};
 
 /// The fields a sweep can vary, and whether their values must be whole numbers.
-pub const FIELDS: [(&str, bool); 13] = [
+pub const FIELDS: [(&str, bool); 12] = [
     ("population.robots", true),
     ("population.caregivers", true),
     ("population.robots_per_caregiver", true),
     ("population.capacity", true),
     ("robot.h", false),
     ("robot.epsilon", false),
-    ("robot.reach_radius", false),
     ("robot.new_word_q", false),
     ("robot.affordance_rate", false),
     ("robot.naming_rate", false),
@@ -39,7 +38,6 @@ fn apply(s: &mut Scenario, field: &str, value: f64) {
         "population.capacity" => s.population.capacity = whole,
         "robot.h" => s.robot.h = value as f32,
         "robot.epsilon" => s.robot.epsilon = value as f32,
-        "robot.reach_radius" => s.robot.reach_radius = value as f32,
         "robot.new_word_q" => s.robot.new_word_q = value as f32,
         "robot.affordance_rate" => s.robot.affordance_rate = value as f32,
         "robot.naming_rate" => s.robot.naming_rate = value as f32,

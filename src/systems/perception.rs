@@ -1,8 +1,8 @@
 //! Perception stage: what each robot sees of its caregiver and its table.
 
 use crate::world::{
-    Body, CaredBy, Clock, Features, InUse, Percept, Position, Presence, Rules, SceneRevision,
-    Sight, Surroundings, Threading,
+    Body, CaredBy, Clock, Features, InUse, Percept, Presence, Rules, SceneRevision, Sight,
+    Surroundings, Threading,
 };
 use bevy_ecs::prelude::*;
 
@@ -14,7 +14,7 @@ pub fn perceive(
     clock: Res<Clock>,
     revision: Res<SceneRevision>,
     caregivers: Query<&Presence>,
-    objects: Query<(&Position, &Features, &InUse)>,
+    objects: Query<(&Features, &InUse)>,
     mut robots: Query<(&CaredBy, &Body, &Surroundings, &mut Percept, &mut Sight)>,
 ) {
     // Objects that leave the table come back with time, so then the table is looked at anew
@@ -32,18 +32,15 @@ pub fn perceive(
             percept.caregiver_present = present;
         }
         if every_step || percept.revision != revision.0 {
-            let reach2 = body.reach_radius * body.reach_radius;
             let (mut on_table, mut within_reach) = (0u64, 0u64);
             sight.features.clear();
             for (i, &object) in surroundings.0.iter().enumerate() {
-                let Ok((position, features, in_use)) = objects.get(object) else {
+                let Ok((features, in_use)) = objects.get(object) else {
                     continue;
                 };
                 if in_use.until <= clock.0 {
                     on_table |= 1 << i;
-                    if position.0.distance_squared(body.position) <= reach2 {
-                        within_reach |= 1 << i;
-                    }
+                    within_reach |= body.reachable & (1 << i);
                 }
                 sight.stride = features.0.len();
                 sight.features.extend_from_slice(&features.0);

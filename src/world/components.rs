@@ -77,13 +77,12 @@ pub struct Need {
 #[derive(Component, Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Drive(pub f32);
 
-/// The robot's body as far as reaching goes.
-#[derive(Component, Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+/// The robot's body as far as reaching goes: which objects of its table its arm can reach
+/// where they stand (found by inverse kinematics of the scenario's URDF).
+#[derive(Component, Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Body {
-    /// Shoulder position, metres.
-    pub position: Vec3,
-    /// Reach radius, metres.
-    pub reach_radius: f32,
+    /// Bit i set: object i is within the arm's reach at its place.
+    pub reachable: u64,
 }
 
 /// The objects on the robot's table, in object-index order.

@@ -9,7 +9,6 @@ use crate::rng::{Role, stream};
 use crate::robot::{Act, Arm, Arms};
 use crate::scenario::{MemoryScope, Setup, Table};
 use bevy_ecs::prelude::*;
-use glam::Vec3;
 use std::sync::Arc;
 
 /// Gives every robot's history room for the whole run, once all robots are spawned, so that
@@ -132,8 +131,12 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                         Stream(stream(setup.seed, condition.key, rep, Role::Robot, index)),
                         Motivation::default(),
                         Body {
-                            position: Vec3::from(setup.robot.position),
-                            reach_radius: setup.robot.reach_radius,
+                            reachable: setup
+                                .objects
+                                .iter()
+                                .enumerate()
+                                .filter(|(_, o)| o.reachable)
+                                .fold(0, |mask, (i, _)| mask | (1 << i)),
                         },
                         Surroundings(objects.into_iter().collect()),
                         CaredBy(
