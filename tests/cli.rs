@@ -89,7 +89,7 @@ fn unknown_field() {
 fn missing_required_field() {
     let dir = tempfile::tempdir().unwrap();
     let path = variant(dir.path(), "missing.ron", "    iterations: 300,\n", "");
-    assert_rejected(&path, "49:1", "missing field named `iterations`");
+    assert_rejected(&path, "50:1", "missing field named `iterations`");
 }
 
 #[test]

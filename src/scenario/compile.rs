@@ -6,7 +6,7 @@ use super::{Pairing, Presence, Scenario};
 use crate::caregiver::{Phrasebook, PresenceChange, PresenceSchedule};
 use crate::kinematics::{Body, BodyError, Ik};
 use crate::lexicon::{Dictionary, Gesture, WordKind};
-use crate::motion::Arm;
+use crate::motion::{Arm, Scene as MotionScene, plan};
 use crate::rng::name_key;
 use glam::Vec3;
 use std::path::Path;
@@ -261,6 +261,12 @@ pub(super) fn compile(s: &Scenario, scenario_path: &Path) -> Result<Setup, Probl
     let r = &s.robot;
     let at = |f| vec![Field("robot"), Field(f)];
     let arm = load_arm(r, scenario_path, &mut p);
+    check(
+        &mut p,
+        r.trajectory_steps >= 2,
+        at("trajectory_steps"),
+        || "trajectory_steps must be at least 2".into(),
+    );
     check(&mut p, r.h >= 1.0 && r.h.is_finite(), at("h"), || {
         format!("h must be at least 1, not {}", r.h)
     });
@@ -410,6 +416,23 @@ pub(super) fn compile(s: &Scenario, scenario_path: &Path) -> Result<Setup, Probl
             }),
         })
         .collect::<Vec<_>>();
+    // Objects do not move yet: every gesture at every object is planned once, here.
+    let gestures = Gesture::ALL
+        .iter()
+        .flat_map(|&g| objects.iter().map(move |o| (g, o)))
+        .map(|(g, o)| {
+            let (body, arm) = arm.as_ref()?;
+            plan(
+                body,
+                arm,
+                g,
+                o.position.as_dvec3(),
+                &MotionScene::default(),
+                r.trajectory_steps as usize,
+            )
+            .ok()
+        })
+        .collect();
     let verbs = Gesture::ALL.map(|g| dictionary.intern(g.verb(), WordKind::Verb(g)));
     let template: Vec<&str> = c.label.split_whitespace().collect();
     for token in &template {
@@ -443,6 +466,7 @@ pub(super) fn compile(s: &Scenario, scenario_path: &Path) -> Result<Setup, Probl
         objects,
         population: pop.clone(),
         robot: r.clone(),
+        gestures,
         caregiver: CaregiverParams {
             h: c.h,
             gesture_prior: c.gesture_prior,

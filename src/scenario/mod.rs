@@ -172,6 +172,8 @@ pub struct Robot {
     pub arm_tip: String,
     /// The arm's gripper joint.
     pub gripper: String,
+    /// Samples per gesture trajectory (>= 2).
+    pub trajectory_steps: u32,
     /// The bandit's h of Eq. 2 (>= 1): values converge to h times the reward.
     pub h: f32,
     /// Probability of a uniformly random word or gesture instead of the greedy one (0..=1).
@@ -199,6 +201,7 @@ impl Default for Robot {
             body: "../assets/reachy_arm.urdf".to_owned(),
             arm_tip: "right_tip".to_owned(),
             gripper: "r_gripper".to_owned(),
+            trajectory_steps: 50,
             h: 4.0,
             epsilon: 0.0,
             initial_q: (0.0, 1.0),

@@ -3,6 +3,7 @@
 use super::{Population, Robot};
 use crate::caregiver::{Phrasebook, PresenceSchedule};
 use crate::lexicon::{Dictionary, Gesture, WordId};
+use crate::motion::Trajectory;
 use glam::Vec3;
 use serde::Serialize;
 
@@ -35,6 +36,9 @@ pub struct Setup {
     pub population: Population,
     /// Robot parameters, as the scenario gives them.
     pub robot: Robot,
+    /// The trajectory of every gesture at every object, indexed by
+    /// `gesture as usize * objects + object`; `None` where the arm cannot make it.
+    pub gestures: Vec<Option<Trajectory>>,
     /// Caregiver parameters.
     pub caregiver: CaregiverParams,
     /// The conditions, in file order.

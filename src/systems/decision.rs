@@ -81,18 +81,32 @@ pub fn decide(
 }
 
 /// Carries out gestures: a target out of reach defeats a gesture that needs reach; a take
-/// within reach brings the object to the robot.
-pub fn act(threading: Res<Threading>, mut robots: Query<(&Intent, &Percept, &mut Attempt)>) {
+/// within reach brings the object to the robot. A gesture made records its trajectory.
+pub fn act(
+    rules: Res<Rules>,
+    threading: Res<Threading>,
+    mut robots: Query<(&Intent, &Percept, &mut Attempt)>,
+) {
+    let setup = &rules.setup;
+    let objects = setup.objects.len();
     each!(threading, robots, |(intent, percept, mut attempt)| {
         *attempt = match intent.act {
             Act::Gesture(gesture, target) => {
                 let reached = !gesture.needs_reach() || percept.within_reach & (1 << target) != 0;
                 let taken = (reached && gesture == crate::lexicon::Gesture::Take).then_some(target);
-                Attempt { reached, taken }
+                let index = gesture as usize * objects + usize::from(target);
+                let planned = setup.gestures.get(index).is_some_and(Option::is_some);
+                let trajectory = (reached && planned).then_some(index as u16);
+                Attempt {
+                    reached,
+                    taken,
+                    trajectory,
+                }
             }
             Act::Say(_) | Act::Idle => Attempt {
                 reached: true,
                 taken: None,
+                trajectory: None,
             },
         };
     });

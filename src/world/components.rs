@@ -173,6 +173,8 @@ pub struct Attempt {
     pub reached: bool,
     /// The object the robot got by itself (a successful take).
     pub taken: Option<u8>,
+    /// The gesture's trajectory, an index into the scenario's `gestures` table.
+    pub trajectory: Option<u16>,
 }
 
 /// What passed between the robot and its caregiver this iteration.
