@@ -44,6 +44,23 @@ impl Arm {
     pub fn dof(&self) -> usize {
         self.joints.len() + 1
     }
+
+    /// Positions for every joint of the chain (fixed ones 0) from an arm pose (movable
+    /// joints in order, then the gripper, which is not on the chain).
+    pub fn chain_positions(&self, pose: &[f64]) -> Vec<f64> {
+        let mut arm = pose.iter();
+        self.chain
+            .joints
+            .iter()
+            .map(|j| {
+                if self.joints.contains(j) {
+                    arm.next().copied().unwrap_or(0.0)
+                } else {
+                    0.0
+                }
+            })
+            .collect()
+    }
 }
 
 /// Where a gesture goes besides its target object.
@@ -103,24 +120,13 @@ pub fn plan(
     rest[dof - 1] = open;
     // A key pose: the arm's joints from IK to `at`, then the gripper.
     let reach = |at: DVec3, from: &[f64], gripper: f64| -> Result<Vec<f64>, Unreachable> {
-        let start: Vec<f64> = arm
-            .chain
-            .joints
-            .iter()
-            .map(|&j| {
-                arm.joints
-                    .iter()
-                    .position(|&k| k == j)
-                    .map_or(0.0, |i| from[i])
-            })
-            .collect();
-        let q = ik.solve(body, &arm.chain, at, &start)?;
+        let q = ik.solve(body, &arm.chain, at, &arm.chain_positions(from))?;
         let mut pose: Vec<f64> = arm
             .chain
             .joints
             .iter()
             .zip(&q)
-            .filter(|(j, _)| body.joints[**j].kind.moves())
+            .filter(|(j, _)| arm.joints.contains(j))
             .map(|(_, &v)| v)
             .collect();
         pose.push(gripper);
@@ -182,18 +188,9 @@ fn sample(body: &Body, arm: &Arm, keys: &[Vec<f64>], steps: usize) -> Trajectory
     let path = angles
         .iter()
         .map(|pose| {
-            let q: Vec<f64> = arm
-                .chain
-                .joints
-                .iter()
-                .map(|&j| {
-                    arm.joints
-                        .iter()
-                        .position(|&k| k == j)
-                        .map_or(0.0, |i| pose[i])
-                })
-                .collect();
-            body.forward(&arm.chain, &q).translation.to_array()
+            body.forward(&arm.chain, &arm.chain_positions(pose))
+                .translation
+                .to_array()
         })
         .collect();
     Trajectory { angles, path }
