@@ -7,6 +7,7 @@
 //! Pure learning rules, knowing nothing of the ECS:
 //! - [`bandit`]: the paper's contextual bandit (Eq. 2, 3) and tabular Q-values.
 //! - [`lms`]: LMS perceptrons (Eq. 1) for affordances and names.
+//! - [`lstm`]: the sequence-to-sequence LSTM that grounds verbs in joint trajectories.
 //! - [`motivation`]: the simplified motivation module.
 //! - [`caregiver`]: the virtual caregiver's bandit, presence and labels.
 //! - [`robot`]: the robot's decision and learning rules.
@@ -36,6 +37,7 @@ pub mod experiment;
 pub mod kinematics;
 pub mod lexicon;
 pub mod lms;
+pub mod lstm;
 pub mod motion;
 pub mod motivation;
 pub mod report;
