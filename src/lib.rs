@@ -14,8 +14,10 @@
 //! - [`lexicon`]: words, gestures and grounded vocabularies.
 //! - [`kinematics`]: robot bodies from URDF, their chains, forward and inverse kinematics.
 //! - [`motion`]: gestures as minimum-jerk joint trajectories with their end-effector paths.
+//! - [`projection`]: principal components and silhouettes of trajectories (Fig. 8).
 //! - [`stats`]: moving averages (Eq. 4), convergence, Welch's t-test.
 //! - [`stereo`]: stereo cameras, disparity and depth estimates.
+//! - [`verbs`]: demonstrations, the verb model, and the test phase's commands.
 //!
 //! The simulation:
 //! - [`scenario`]: the RON scenario schema and its validation.
@@ -40,6 +42,7 @@ pub mod lms;
 pub mod lstm;
 pub mod motion;
 pub mod motivation;
+pub mod projection;
 pub mod report;
 pub mod rng;
 pub mod robot;
@@ -47,4 +50,5 @@ pub mod scenario;
 pub mod stats;
 pub mod stereo;
 pub mod systems;
+pub mod verbs;
 pub mod world;
