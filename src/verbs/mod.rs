@@ -142,7 +142,7 @@ impl VerbLearner {
         match training {
             Training::AtEnd => false,
             Training::Online => true,
-            Training::Every(n) => n > 0 && self.labels % n == 0,
+            Training::Every(n) => n > 0 && self.labels.is_multiple_of(n),
         }
     }
 
