@@ -9,9 +9,10 @@ use crate::bandit::Context;
 use crate::lexicon::WordKind;
 use crate::robot::Arm;
 use crate::scenario::Setup;
+use crate::verbs::{Measures, Trial, measure};
 use crate::world::{
     self, Attention, CaregiverId, Clock, History, Lexicon, Memory, Repertoire, RobotId, Step,
-    Threading, Waits,
+    Threading, Trials, Verbs, Waits,
 };
 use bevy_ecs::prelude::*;
 use rayon::prelude::*;
@@ -65,6 +66,21 @@ pub struct RobotResult {
     pub words: Vec<crate::lexicon::WordId>,
     /// Its final Q-table, kept for robot 0 of repetition 0 only (the one reports show).
     pub table: Option<QTableDump>,
+    /// Its verb model's test, if the scenario has a verb model.
+    pub verb_model: Option<VerbResult>,
+}
+
+/// What a robot's verb model heard and how its test phase went.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VerbResult {
+    /// Labels heard, repeats included.
+    pub labels: u32,
+    /// Distinct demonstrations (label and trajectory) heard.
+    pub demonstrations: u32,
+    /// The test phase's measures.
+    pub measures: Measures,
+    /// Every trial of the test phase, kept for robot 0 of repetition 0 only (the figures).
+    pub trials: Option<Vec<Trial>>,
 }
 
 /// What one caregiver of one repetition did.
@@ -131,6 +147,9 @@ pub fn run_batch(
             done = now;
         }
     }
+    if setup.verb_model.is_some() {
+        world::test_schedule().run(&mut world);
+    }
     collect(setup, &mut world)
 }
 
@@ -193,9 +212,34 @@ fn collect_robots(setup: &Setup, world: &mut World) -> Vec<RobotResult> {
                         .map(|(i, &c)| (c, table.row(i).to_vec()))
                         .collect(),
                 }),
+                verb_model: None,
             }
         })
         .collect();
+    let mut verbs = world.query::<(&RobotId, &Verbs, &mut Trials)>();
+    for (id, learner, mut trials) in verbs.iter_mut(world) {
+        let Some(result) = results.iter_mut().find(|r| r.id == *id) else {
+            continue;
+        };
+        let learner = &learner.0;
+        let demonstrated: Vec<&[f32]> = learner
+            .demonstrations()
+            .iter()
+            .filter_map(|d| setup.targets[usize::from(d.trajectory)].as_deref())
+            .collect();
+        let objects: Vec<[f64; 3]> = setup
+            .objects
+            .iter()
+            .map(|o| o.position.as_dvec3().to_array())
+            .collect();
+        let joints = learner.model().shape().joints;
+        result.verb_model = Some(VerbResult {
+            labels: learner.labels(),
+            demonstrations: learner.demonstrations().len() as u32,
+            measures: measure(&trials.0, &objects, &demonstrated, joints),
+            trials: (*id == RobotId { rep: 0, index: 0 }).then(|| std::mem::take(&mut trials.0)),
+        });
+    }
     results.sort_by_key(|r| r.id);
     results
 }

@@ -185,15 +185,25 @@ fn sample(body: &Body, arm: &Arm, keys: &[Vec<f64>], steps: usize) -> Trajectory
                 .collect::<Vec<f64>>(),
         );
     }
-    let path = angles
-        .iter()
+    let path = tip_path(body, arm, angles.iter().map(Vec::as_slice));
+    Trajectory { angles, path }
+}
+
+/// The end effector's position (root frame, metres) at each arm pose of `poses` (movable
+/// joints in order, then the gripper).
+pub fn tip_path<'a>(
+    body: &Body,
+    arm: &Arm,
+    poses: impl IntoIterator<Item = &'a [f64]>,
+) -> Vec<[f64; 3]> {
+    poses
+        .into_iter()
         .map(|pose| {
             body.forward(&arm.chain, &arm.chain_positions(pose))
                 .translation
                 .to_array()
         })
-        .collect();
-    Trajectory { angles, path }
+        .collect()
 }
 
 #[cfg(test)]

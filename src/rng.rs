@@ -16,6 +16,8 @@ pub enum Role {
     Caregiver = 2,
     /// The dealing of a repetition's robots to its caregivers (index: the clock's step).
     Pairing = 3,
+    /// A robot's verb model (its initial weights and new words' rows).
+    Verbs = 4,
 }
 
 /// One step of SplitMix64, a well-mixed bijection of `u64`.

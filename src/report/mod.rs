@@ -5,6 +5,7 @@ mod plot;
 mod population;
 mod summary;
 mod text;
+mod verbs;
 
 pub use files::{RunLog, prepare_output, write_outputs};
 pub use population::{Moments, PhaseSpread, PopulationSummary, Quantiles, RobotRow};
@@ -13,3 +14,4 @@ pub use summary::{
     TestSummary, summarize, summarize_points,
 };
 pub use text::human_summary;
+pub use verbs::{CommandSummary, Spread, VerbModelSummary, command_text, verb_summary};

@@ -1,6 +1,7 @@
 //! The contents of `summary.json` (schema 1), computed from the robots' results.
 
 use super::population::{PopulationSummary, RobotRow, curves as curve_pass, population};
+use super::verbs::{VerbModelSummary, verb_summary};
 use crate::experiment::{Batch, RobotResult};
 use crate::lexicon::Gesture;
 use crate::robot::Arm;
@@ -111,6 +112,9 @@ pub struct ConditionSummary {
     pub qtable: QTableSummary,
     /// How the robots spread: curves, vocabularies, convergence, waits, caregiver load.
     pub population: PopulationSummary,
+    /// The verb model's test phase, in scenarios with a verb model.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub verb_model: Option<VerbModelSummary>,
 }
 
 /// A comparison between two conditions.
@@ -316,6 +320,7 @@ pub fn summarize(setup: &Setup, reps: u32, results: &[Batch]) -> Report {
             },
             qtable,
             population,
+            verb_model: verb_summary(setup, robots),
         });
         curves.names.push(cond.name.clone());
         curves.curves.push(c);

@@ -6,10 +6,13 @@ use super::{Pairing, Presence, Scenario};
 use crate::caregiver::{Phrasebook, PresenceChange, PresenceSchedule};
 use crate::kinematics::{Body, BodyError, Ik};
 use crate::lexicon::{Dictionary, Gesture, WordKind};
-use crate::motion::{Arm, Scene as MotionScene, plan};
+use crate::motion::{Arm, Scene as MotionScene, Trajectory, plan};
 use crate::rng::name_key;
 use glam::Vec3;
 use std::path::Path;
+use std::sync::Arc;
+
+mod verbs;
 
 type Problems = Vec<(Vec<Step<'static>>, String)>;
 
@@ -387,6 +390,7 @@ pub(super) fn compile(s: &Scenario, scenario_path: &Path) -> Result<Setup, Probl
             },
         });
     }
+    verbs::validate(s, &mut p);
     if !p.is_empty() {
         return Err(p);
     }
@@ -417,7 +421,7 @@ pub(super) fn compile(s: &Scenario, scenario_path: &Path) -> Result<Setup, Probl
         })
         .collect::<Vec<_>>();
     // Objects do not move yet: every gesture at every object is planned once, here.
-    let gestures = Gesture::ALL
+    let gestures: Vec<Option<Trajectory>> = Gesture::ALL
         .iter()
         .flat_map(|&g| objects.iter().map(move |o| (g, o)))
         .map(|(g, o)| {
@@ -434,23 +438,34 @@ pub(super) fn compile(s: &Scenario, scenario_path: &Path) -> Result<Setup, Probl
         })
         .collect();
     let verbs = Gesture::ALL.map(|g| dictionary.intern(g.verb(), WordKind::Verb(g)));
-    let template: Vec<&str> = c.label.split_whitespace().collect();
-    for token in &template {
-        if !matches!(*token, "{verb}" | "{object}") {
-            dictionary.intern(token, WordKind::Function);
+    let mut phrasebook = |template: &str| {
+        let template: Vec<&str> = template.split_whitespace().collect();
+        for token in &template {
+            if !matches!(*token, "{verb}" | "{object}") {
+                dictionary.intern(token, WordKind::Function);
+            }
         }
-    }
-    let phrases = Phrasebook::new(objects.len(), |g, o| {
-        template
-            .iter()
-            .map(|&t| match t {
-                "{verb}" => dictionary.id(g.verb()),
-                "{object}" => Some(objects[usize::from(o)].name),
-                word => dictionary.id(word),
-            })
-            .map(|id| id.unwrap_or_default())
-            .collect()
-    });
+        Phrasebook::new(objects.len(), |g, o| {
+            template
+                .iter()
+                .map(|&t| match t {
+                    "{verb}" => dictionary.id(g.verb()),
+                    "{object}" => Some(objects[usize::from(o)].name),
+                    word => dictionary.id(word),
+                })
+                .map(|id| id.unwrap_or_default())
+                .collect()
+        })
+    };
+    let phrases = phrasebook(&c.label);
+    let commands = s.test_phase.as_ref().map(|t| phrasebook(&t.command));
+    let targets = gestures
+        .iter()
+        .map(|t| {
+            t.as_ref()
+                .map(|t| t.angles.iter().flatten().map(|&a| a as f32).collect())
+        })
+        .collect();
 
     Ok(Setup {
         name: s.name.clone(),
@@ -467,6 +482,10 @@ pub(super) fn compile(s: &Scenario, scenario_path: &Path) -> Result<Setup, Probl
         population: pop.clone(),
         robot: r.clone(),
         gestures,
+        targets,
+        limb: arm.map(Arc::new),
+        verb_model: s.verb_model.clone(),
+        commands,
         caregiver: CaregiverParams {
             h: c.h,
             gesture_prior: c.gesture_prior,

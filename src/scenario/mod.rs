@@ -12,6 +12,7 @@ pub use setup::{CaregiverParams, ConditionSetup, ObjectSetup, Setup};
 
 use crate::error::{Diagnostics, Located};
 use crate::lexicon::Gesture;
+use crate::verbs::Training;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -55,6 +56,61 @@ pub struct Scenario {
     /// A grid of values for some fields: every combination is run, as a point of its own.
     #[serde(default)]
     pub sweep: Vec<Axis>,
+    /// The verb model (the paper's seq2seq LSTM); absent, verbs are counted but not grounded
+    /// in the arm.
+    #[serde(default)]
+    pub verb_model: Option<VerbModel>,
+    /// A test phase after the iterations, in which the caregiver gives commands; needs
+    /// `verb_model`.
+    #[serde(default)]
+    pub test_phase: Option<TestPhase>,
+}
+
+/// The verb model's sizes and training.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct VerbModel {
+    /// Hidden units of the encoder and the decoder LSTM (1..=256).
+    pub hidden: u32,
+    /// Adam's step size (> 0).
+    pub learning_rate: f32,
+    /// Largest global gradient norm per step; larger ones are scaled down (0: none).
+    pub clip: f32,
+    /// Adam steps per training (>= 1): on one demonstration when online, else on all of them
+    /// as one batch.
+    pub epochs: u32,
+    /// When the model trains: `AtEnd` of the training phase, `Online` after each label, or
+    /// `Every(n)` labels.
+    pub training: Training,
+}
+
+impl Default for VerbModel {
+    fn default() -> Self {
+        Self {
+            hidden: 32,
+            learning_rate: 0.01,
+            clip: 1.0,
+            epochs: 2000,
+            training: Training::AtEnd,
+        }
+    }
+}
+
+/// The test phase: the caregiver asks for every gesture the robot can name.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TestPhase {
+    /// A command, `{verb}` and `{object}` replaced like the label's, e.g. "{verb} the
+    /// {object}"; single-word commands are the verb or the noun alone.
+    pub command: String,
+}
+
+impl Default for TestPhase {
+    fn default() -> Self {
+        Self {
+            command: "{verb} the {object}".to_owned(),
+        }
+    }
 }
 
 /// One axis of a sweep.

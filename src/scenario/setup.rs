@@ -1,11 +1,14 @@
 //! The validated form of a scenario, from which worlds are built.
 
-use super::{Population, Robot};
+use super::{Population, Robot, VerbModel};
 use crate::caregiver::{Phrasebook, PresenceSchedule};
+use crate::kinematics::Body;
 use crate::lexicon::{Dictionary, Gesture, WordId};
+use crate::motion::Arm;
 use crate::motion::Trajectory;
 use glam::Vec3;
 use serde::Serialize;
+use std::sync::Arc;
 
 /// A validated scenario, shared read-only by every world of a run.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -39,6 +42,16 @@ pub struct Setup {
     /// The trajectory of every gesture at every object, indexed by
     /// `gesture as usize * objects + object`; `None` where the arm cannot make it.
     pub gestures: Vec<Option<Trajectory>>,
+    /// The joint angles of each `gestures` entry as the verb model's targets, steps x joints.
+    #[serde(skip)]
+    pub targets: Vec<Option<Vec<f32>>>,
+    /// The robot's body and the arm that gestures and generated trajectories move.
+    #[serde(skip)]
+    pub limb: Option<Arc<(Body, Arm)>>,
+    /// The verb model, if the scenario grounds verbs in the arm.
+    pub verb_model: Option<VerbModel>,
+    /// The test phase's command for every (gesture, object), if there is a test phase.
+    pub commands: Option<Phrasebook>,
     /// Caregiver parameters.
     pub caregiver: CaregiverParams,
     /// The conditions, in file order.

@@ -22,6 +22,7 @@ mod learning;
 mod motivation;
 mod perception;
 mod table;
+mod verbs;
 
 pub use caregiver::{observe, respond};
 pub use decision::{act, decide};
@@ -29,3 +30,4 @@ pub use learning::{learn, record, settle};
 pub use motivation::{advance_clock, draw_needs, repair, update_presence};
 pub use perception::perceive;
 pub use table::claim_objects;
+pub use verbs::{execute_commands, finish_training, hear_labels, issue_commands};

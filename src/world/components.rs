@@ -9,6 +9,7 @@ use crate::lms::Lms;
 use crate::rng::AgentRng;
 use crate::robot::{Act, Arms};
 use crate::scenario::Setup;
+use crate::verbs::{Command, Trial, VerbLearner};
 use bevy_ecs::prelude::*;
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
@@ -297,3 +298,15 @@ pub struct Rules {
     /// Index of the condition in `setup.conditions`.
     pub condition: usize,
 }
+
+/// A robot's verb model and the demonstrations (labelled gestures) it has heard.
+#[derive(Component, Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Verbs(pub VerbLearner);
+
+/// The commands the robot's caregiver gives it in the test phase.
+#[derive(Component, Clone, Debug, Default, PartialEq, Serialize)]
+pub struct Instructions(pub Vec<Command>);
+
+/// What the robot made of each command of the test phase.
+#[derive(Component, Clone, Debug, Default, PartialEq, Serialize)]
+pub struct Trials(pub Vec<Trial>);

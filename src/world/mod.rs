@@ -7,6 +7,6 @@ mod snapshot;
 mod spawn;
 
 pub use components::*;
-pub use schedule::{Stage, Tick, schedule};
+pub use schedule::{Stage, Testing, Tick, schedule, test_schedule};
 pub use snapshot::{WorldState, snapshot};
 pub use spawn::{attended_by, new_world, reserve_histories, spawn_rep};

@@ -25,7 +25,8 @@ pub enum Stage {
     /// Contested objects are settled, rewards too, and caregivers learn from the robots'
     /// feedback.
     Outcome,
-    /// Robots update their Q-values, perceptrons and lexicons.
+    /// Robots update their Q-values, perceptrons and lexicons, and hear labels for their
+    /// verb models.
     Learning,
     /// Iterations are recorded.
     Metrics,
@@ -65,8 +66,30 @@ pub fn schedule() -> Schedule {
         (systems::claim_objects, systems::settle, systems::observe)
             .chain()
             .in_set(Stage::Outcome),
-        systems::learn.in_set(Stage::Learning),
+        (systems::learn, systems::hear_labels)
+            .chain()
+            .in_set(Stage::Learning),
         systems::record.in_set(Stage::Metrics),
     ));
+    schedule
+}
+
+/// The label of the test phase's schedule, run once after the iterations.
+#[derive(ScheduleLabel, Clone, Debug, PartialEq, Eq, Hash)]
+pub struct Testing;
+
+/// Builds the test phase: verb models that train at the end of training do so, then
+/// caregivers give their commands and robots execute them.
+pub fn test_schedule() -> Schedule {
+    let mut schedule = Schedule::new(Testing);
+    schedule.set_executor(SingleThreadedExecutor::new());
+    schedule.add_systems(
+        (
+            systems::finish_training,
+            systems::issue_commands,
+            systems::execute_commands,
+        )
+            .chain(),
+    );
     schedule
 }

@@ -5,9 +5,11 @@ use crate::bandit::ContextualBandit;
 use crate::caregiver::{CaregiverMemory, CaregiverMind};
 use crate::lexicon::{Gesture, WordSet};
 use crate::lms::Lms;
+use crate::lstm::{Adam, Shape};
 use crate::rng::{Role, stream};
 use crate::robot::{Act, Arm, Arms};
 use crate::scenario::{MemoryScope, Setup, Table};
+use crate::verbs::VerbLearner;
 use bevy_ecs::prelude::*;
 use std::sync::Arc;
 
@@ -179,6 +181,24 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                     ),
                 ))
                 .id();
+            if let (Some(model), Some(limb)) = (&setup.verb_model, &setup.limb) {
+                let shape = Shape {
+                    hidden: model.hidden as usize,
+                    joints: limb.1.dof(),
+                    steps: setup.robot.trajectory_steps as usize,
+                };
+                let adam = Adam {
+                    learning_rate: model.learning_rate,
+                    clip: model.clip,
+                    ..Adam::default()
+                };
+                let rng = stream(setup.seed, condition.key, rep, Role::Verbs, index);
+                world.entity_mut(robot).insert((
+                    Verbs(VerbLearner::new(shape, adam, rng)),
+                    Instructions::default(),
+                    Trials::default(),
+                ));
+            }
             for index in 0..setup.needs.len() {
                 world.spawn((NeedOf(robot), Need { index: index as u8 }, Drive(0.0)));
             }

@@ -1,0 +1,155 @@
+//! The verb model in the world: each label heard is a demonstration that trains the robot's
+//! model; in the test phase caregivers give commands and robots execute, through their arm,
+//! what their model generates.
+
+use crate::lstm::Pass;
+use crate::motion::tip_path;
+use crate::scenario::Setup;
+use crate::verbs::{self, CommandKind, Phrase, Training, Trial, content_words, path_distance};
+use crate::world::{Attempt, Exchange, Instructions, Rules, Threading, Trials, Verbs, Wards};
+use bevy_ecs::prelude::*;
+use std::cell::RefCell;
+
+thread_local! {
+    /// Each thread's scratch for training and running models: robots borrow it in turn, so
+    /// training allocates only when a batch is larger than any the thread has seen.
+    static PASS: RefCell<Pass> = RefCell::new(Pass::new());
+}
+
+/// The verb model's target angles for gesture-table entry `t` (steps x joints).
+fn target<'s>(setup: &'s Setup) -> impl Fn(u16) -> &'s [f32] + 's {
+    move |t| {
+        setup.targets[usize::from(t)]
+            .as_deref()
+            .expect("only gestures that were made are demonstrated")
+    }
+}
+
+/// Audition of labels: each labelled gesture becomes a demonstration (the label's verb and
+/// noun, the trajectory made), and the model trains when the scenario's schedule says so.
+pub fn hear_labels(
+    rules: Res<Rules>,
+    threading: Res<Threading>,
+    mut robots: Query<(&Exchange, &Attempt, &mut Verbs)>,
+) {
+    let setup = &rules.setup;
+    let Some(model) = &setup.verb_model else {
+        return;
+    };
+    each!(threading, robots, |(exchange, attempt, mut verbs)| {
+        let (Some((gesture, object)), Some(trajectory)) = (exchange.label, attempt.trajectory)
+        else {
+            return;
+        };
+        let words = content_words(
+            &setup.dictionary,
+            setup.caregiver.phrases.label(gesture, object),
+        );
+        let learner = &mut verbs.0;
+        let at = learner.hear(&words, gesture, object, trajectory);
+        if learner.due(model.training) {
+            let which = match model.training {
+                Training::Online => at..at + 1,
+                _ => 0..learner.demonstrations().len(),
+            };
+            PASS.with_borrow_mut(|pass| learner.train(which, model.epochs, target(setup), pass));
+        }
+    });
+}
+
+/// The end of the training phase: a model that trains `AtEnd` learns every demonstration.
+pub fn finish_training(
+    rules: Res<Rules>,
+    threading: Res<Threading>,
+    mut robots: Query<&mut Verbs>,
+) {
+    let setup = &rules.setup;
+    let Some(model) = setup
+        .verb_model
+        .as_ref()
+        .filter(|m| m.training == Training::AtEnd)
+    else {
+        return;
+    };
+    each!(threading, robots, |mut verbs| {
+        let all = 0..verbs.0.demonstrations().len();
+        PASS.with_borrow_mut(|pass| verbs.0.train(all, model.epochs, target(setup), pass));
+    });
+}
+
+/// Each caregiver commands its robots: every gesture it labelled for them, the untried
+/// combinations of their verbs and nouns, and each of those words alone.
+pub fn issue_commands(
+    rules: Res<Rules>,
+    caregivers: Query<&Wards>,
+    mut robots: Query<(&Verbs, &mut Instructions)>,
+) {
+    let setup = &rules.setup;
+    let Some(book) = &setup.commands else {
+        return;
+    };
+    let objects = setup.objects.len();
+    for wards in &caregivers {
+        for robot in wards.iter() {
+            let Ok((verbs, mut commands)) = robots.get_mut(robot) else {
+                continue;
+            };
+            commands.0 = verbs::commands(
+                verbs.0.demonstrations(),
+                |g, o| content_words(&setup.dictionary, book.label(g, o)),
+                |g| setup.verbs[g as usize],
+                |o| setup.objects[usize::from(o)].name,
+                |g, o| setup.gestures[g as usize * objects + usize::from(o)].is_some(),
+            );
+        }
+    }
+}
+
+/// Each robot runs its model on its commands (one batch) and executes the generated angles
+/// through its arm; a command naming a gesture is compared, step by step, with the path of
+/// that gesture as the arm plans it (the demonstrated one, for a trained command).
+pub fn execute_commands(
+    rules: Res<Rules>,
+    threading: Res<Threading>,
+    mut robots: Query<(&Verbs, &Instructions, &mut Trials)>,
+) {
+    let setup = &rules.setup;
+    let Some((body, arm)) = setup.limb.as_deref() else {
+        return;
+    };
+    let objects = setup.objects.len();
+    each!(threading, robots, |(verbs, commands, mut trials)| {
+        let shape = verbs.0.model().shape();
+        let phrases: Vec<Phrase> = commands.0.iter().map(|c| c.words.clone()).collect();
+        trials.0 = PASS.with_borrow_mut(|pass| {
+            let slots = verbs.0.generate(&phrases, pass);
+            commands
+                .0
+                .iter()
+                .zip(slots)
+                .filter_map(|(command, slot)| {
+                    let mut angles = vec![0.0f32; shape.steps * shape.joints];
+                    pass.generated(slot?, &mut angles);
+                    let poses: Vec<Vec<f64>> = angles
+                        .chunks_exact(shape.joints)
+                        .map(|p| p.iter().map(|&a| f64::from(a)).collect())
+                        .collect();
+                    let path = tip_path(body, arm, poses.iter().map(Vec::as_slice));
+                    let planned = match (command.kind, command.gesture, command.object) {
+                        (CommandKind::Trained | CommandKind::Novel, Some(g), Some(o)) => {
+                            setup.gestures[g as usize * objects + usize::from(o)].as_ref()
+                        }
+                        _ => None,
+                    };
+                    let error = planned.map_or_else(Vec::new, |t| path_distance(&path, &t.path));
+                    Some(Trial {
+                        command: command.clone(),
+                        angles,
+                        path,
+                        error,
+                    })
+                })
+                .collect()
+        });
+    });
+}
