@@ -680,3 +680,58 @@ fn check_marks_objects_out_of_reach() {
         text(&out.stdout)
     );
 }
+
+#[test]
+fn a_test_phase_needs_a_verb_model_and_the_model_sane_sizes() {
+    let dir = tempfile::tempdir().unwrap();
+    let anchor = "    conditions: [";
+    let line = |path: &Path| {
+        let text = std::fs::read_to_string(path).unwrap();
+        text.lines().position(|l| l == anchor).unwrap() + 1
+    };
+    let lonely = variant(
+        dir.path(),
+        "lonely_test.ron",
+        anchor,
+        &format!("    test_phase: Some(TestPhase()),\n{anchor}"),
+    );
+    let at = format!("{}:17", line(&lonely) - 1);
+    assert_rejected(&lonely, &at, "needs a verb_model");
+    let tiny = variant(
+        dir.path(),
+        "tiny_model.ron",
+        anchor,
+        &format!("    verb_model: Some(VerbModel(hidden: 0)),\n{anchor}"),
+    );
+    let at = format!("{}:40", line(&tiny) - 1);
+    assert_rejected(&tiny, &at, "hidden must be between 1 and 256");
+}
+
+#[test]
+fn verb_models_are_identical_across_thread_counts() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut summaries = Vec::new();
+    for threads in ["1", "2"] {
+        let out = dir.path().join(threads);
+        let run = motorlex(&[
+            "run",
+            "scenarios/paper_verbs.ron",
+            "--reps",
+            "3",
+            "--threads",
+            threads,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(run.status.code(), Some(0), "{}", text(&run.stderr));
+        summaries.push(std::fs::read(out.join("summary.json")).unwrap());
+    }
+    assert_eq!(
+        summaries[0], summaries[1],
+        "summary.json differs by thread count"
+    );
+    let summary: serde_json::Value = serde_json::from_slice(&summaries[0]).unwrap();
+    let verbs = &summary["conditions"][0]["verb_model"];
+    assert!(verbs["trained_error_m"].as_f64().unwrap() < 0.02, "{verbs}");
+    assert!(verbs["commands"].as_array().unwrap().len() > 4);
+}

@@ -114,6 +114,15 @@ pub fn locate(src: &str, path: &[Step]) -> usize {
     let mut at = 0; // token index of the current value
     let mut found = toks.first().map_or(0, |t| t.1);
     for step in path {
+        // An optional value, `Some(...)`, is looked into.
+        let is_some = |i: usize| {
+            toks.get(i)
+                .is_some_and(|t| t.0 == Tok::Word && &src[t.1..t.2] == "Some")
+                && toks.get(i + 1).is_some_and(|t| t.0 == Tok::Open)
+        };
+        if is_some(at) && toks.get(at + 2).is_some_and(|t| t.0 != Tok::Close) {
+            at += 2;
+        }
         // Enter the bracket of the current value.
         let mut i = at;
         if toks.get(i).is_some_and(|t| t.0 == Tok::Word) {

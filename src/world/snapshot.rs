@@ -30,6 +30,9 @@ pub struct RobotState {
     pub feedback: Feedback,
     pub history: History,
     pub waits: Waits,
+    /// The verb model, its Adam state and demonstrations, where the scenario has one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub verbs: Option<Verbs>,
 }
 
 /// A need entity and its components.
@@ -105,7 +108,15 @@ pub fn snapshot(world: &mut World) -> WorldState {
                 &Sight,
             ),
             (&Memory, &Repertoire, &Lexicon, &Affordance, &Naming),
-            (&Intent, &Attempt, &Exchange, &Feedback, &History, &Waits),
+            (
+                &Intent,
+                &Attempt,
+                &Exchange,
+                &Feedback,
+                &History,
+                &Waits,
+                Option<&Verbs>,
+            ),
         )>()
         .iter(world)
         .map(|(entity, a, b, c)| RobotState {
@@ -129,6 +140,7 @@ pub fn snapshot(world: &mut World) -> WorldState {
             feedback: *c.3,
             history: c.4.clone(),
             waits: *c.5,
+            verbs: c.6.cloned(),
         })
         .collect();
     let needs = world
