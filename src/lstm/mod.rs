@@ -28,6 +28,16 @@ pub struct Shape {
 }
 
 impl Shape {
+    /// Floating-point operations of one training step (forward and backward) on one phrase of
+    /// `words` words: the forward pass's matrix products, and two of the same size in the
+    /// backward pass for each (a multiply-add counts 2; gates and Adam are left out).
+    pub fn training_flops(&self, words: usize) -> u64 {
+        let (h, j, t) = (self.hidden as u64, self.joints as u64, self.steps as u64);
+        let encoder = words.saturating_sub(1) as u64 * 2 * h * 4 * h;
+        let decoder = t * (2 * (j + h) * 4 * h + 2 * h * j);
+        3 * (encoder + decoder)
+    }
+
     /// Weights of everything but the words' input rows.
     fn core(&self) -> usize {
         let (h4, j) = (4 * self.hidden, self.joints);
