@@ -2,6 +2,7 @@
 
 use super::plot::reward_figure;
 use super::summary::{OrderedMap, Report};
+use super::verb_plot::{paths_figure, words_figure};
 use crate::error::Error;
 use crate::experiment::Batch;
 use crate::scenario::Point;
@@ -169,6 +170,19 @@ pub fn write_outputs(dir: &Path, report: &Report) -> Result<(), Error> {
 
     let svg_path = dir.join("reward.svg");
     fs::write(&svg_path, reward_figure(summary, curves)).map_err(output_error(&svg_path))?;
+    for c in &summary.conditions {
+        let Some(verbs) = &c.verb_model else {
+            continue;
+        };
+        let title = format!("{} / {}", summary.scenario, c.name);
+        for (figure, svg) in [
+            ("paths", paths_figure(&title, verbs)),
+            ("words", words_figure(&title, verbs)),
+        ] {
+            let path = dir.join(format!("verbs_{}_{figure}.svg", c.name));
+            fs::write(&path, svg).map_err(output_error(&path))?;
+        }
+    }
 
     let json = serde_json::to_string_pretty(summary).expect("a summary always serializes") + "\n";
     let tmp = dir.join(".summary.json.tmp");

@@ -5,6 +5,7 @@ mod plot;
 mod population;
 mod summary;
 mod text;
+mod verb_plot;
 mod verbs;
 
 pub use files::{RunLog, prepare_output, write_outputs};

@@ -4,7 +4,7 @@
 use super::summary::round;
 use crate::experiment::RobotResult;
 use crate::scenario::Setup;
-use crate::verbs::{CommandKind, Measures, Trial};
+use crate::verbs::{CommandKind, Measures, Trial, word_map};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -32,6 +32,14 @@ pub struct CommandSummary {
     pub end_error_m: Option<f64>,
     /// End-effector distance per step, metres.
     pub error_per_step_m: Vec<f64>,
+    /// The generated trajectory's end-effector path (root frame, metres, mm precision).
+    pub path: Vec<[f64; 3]>,
+    /// The path of the gesture the command names, as the arm plans it (the demonstrated one
+    /// for a trained command); empty for single words.
+    pub gesture_path: Vec<[f64; 3]>,
+    /// For a single word, its trajectory in the plane of the two principal components of all
+    /// single-word trajectories (Fig. 8); empty otherwise.
+    pub pca_curve: Vec<[f64; 2]>,
 }
 
 /// The verb model's results for one condition; the headline fields are means over robots
@@ -79,6 +87,16 @@ fn spread(values: &[f64]) -> Option<Spread> {
     })
 }
 
+/// The planned path of the gesture a trial's command names, if it names one.
+fn planned<'s>(setup: &'s Setup, t: &Trial) -> Option<&'s [[f64; 3]]> {
+    let (g, o) = (t.command.gesture?, t.command.object?);
+    if !matches!(t.command.kind, CommandKind::Trained | CommandKind::Novel) {
+        return None;
+    }
+    let index = g as usize * setup.objects.len() + usize::from(o);
+    setup.gestures[index].as_ref().map(|p| p.path.as_slice())
+}
+
 /// The words of a command as text.
 pub fn command_text(setup: &Setup, trial: &Trial) -> String {
     let words: Vec<&str> = trial
@@ -119,14 +137,30 @@ pub fn verb_summary(setup: &Setup, robots: &[RobotResult]) -> Option<VerbModelSu
         .iter()
         .find_map(|r| r.trials.as_ref())
         .map(|trials| {
+            // Angles per step: a trial holds steps x joints angles and one path point a step.
+            let joints = trials
+                .first()
+                .map_or(1, |t| t.angles.len() / t.path.len().max(1));
+            let map = word_map(trials, joints);
+            let mm = |p: &[f64; 3]| p.map(|x| round(x, 4));
             trials
                 .iter()
-                .map(|t| CommandSummary {
+                .enumerate()
+                .map(|(i, t)| CommandSummary {
                     words: command_text(setup, t),
                     kind: t.command.kind,
                     mean_error_m: t.mean_error().map(|e| round(e, 6)),
                     end_error_m: t.end_error().map(|e| round(e, 6)),
                     error_per_step_m: t.error.iter().map(|&e| round(e, 6)).collect(),
+                    path: t.path.iter().map(mm).collect(),
+                    gesture_path: planned(setup, t)
+                        .map_or_else(Vec::new, |p| p.iter().map(mm).collect()),
+                    pca_curve: map
+                        .as_ref()
+                        .and_then(|m| m.curves.iter().find(|c| c.0 == i))
+                        .map_or_else(Vec::new, |c| {
+                            c.2.iter().map(|p| p.map(|x| round(x, 4))).collect()
+                        }),
                 })
                 .collect()
         })
