@@ -15,7 +15,9 @@ const LN2_LOW: f32 = 1.428_606_8e-6;
 #[inline(always)]
 pub(crate) fn exp(x: f32) -> f32 {
     let x = x.clamp(-87.0, 88.0);
-    let n = (x * std::f32::consts::LOG2_E + ROUND) - ROUND;
+    // k = n + ROUND with n = round(x log2 e): n sits in k's low mantissa bits.
+    let k = x * std::f32::consts::LOG2_E + ROUND;
+    let n = k - ROUND;
     // r = x - n ln 2, in [-0.35, 0.35], with ln 2 split in two so that n ln 2 loses no bits;
     // then the Taylor series of e^r to r^6.
     let r = (x - n * LN2_HIGH) - n * LN2_LOW;
@@ -23,8 +25,9 @@ pub(crate) fn exp(x: f32) -> f32 {
         + r * (1.0
             + r * (0.5
                 + r * (1.0 / 6.0 + r * (1.0 / 24.0 + r * (1.0 / 120.0 + r * (1.0 / 720.0))))));
-    let scale = f32::from_bits(((n as i32 + 127) << 23) as u32);
-    p * scale
+    // 2^n from n's bits: integer operations only, so that loops of this vectorise.
+    let biased = k.to_bits().wrapping_sub(ROUND.to_bits()).wrapping_add(127);
+    p * f32::from_bits(biased << 23)
 }
 
 /// The logistic function 1 / (1 + e^-x).

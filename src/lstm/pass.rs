@@ -57,8 +57,10 @@ pub struct Pass {
     dh: Vec<f32>,
     /// Gradient at a cell state, batch x hidden.
     dc: Vec<f32>,
-    /// Gradient at emitted angles, batch x joints.
-    dy: Vec<f32>,
+    /// Gradient at the decoder's gate pre-activations, steps x batch x 4 hidden.
+    dec_da: Vec<f32>,
+    /// Gradient at the emitted angles, steps x batch x joints.
+    dec_dy: Vec<f32>,
     /// A zero cell state, batch x hidden.
     zeros: Vec<f32>,
 }
@@ -123,7 +125,8 @@ impl Pass {
             (&mut self.dz, batch * (j + h)),
             (&mut self.dh, batch * h),
             (&mut self.dc, batch * h),
-            (&mut self.dy, batch * j),
+            (&mut self.dec_da, t * batch * 4 * h),
+            (&mut self.dec_dy, t * batch * j),
             (&mut self.zeros, batch * h),
         ] {
             fit(v, n);
@@ -293,35 +296,24 @@ impl Pass {
         let scale = 2.0 / self.y.len() as f32;
         self.dc.fill(0.0);
         let last = self.words.saturating_sub(1);
+        // Back through the decoder's steps. The weight gradients are sums over steps of one
+        // product each; they are left for one product over every step after the loop, which
+        // is far faster than many thin ones.
         for t in (0..steps).rev() {
             let y_t = &self.y[t * bn * j..(t + 1) * bn * j];
             let target = &self.targets[t * bn * j..(t + 1) * bn * j];
-            for (((dy, y), tg), b) in self.dy.iter_mut().zip(y_t).zip(target).zip(0..) {
+            let dy = &mut self.dec_dy[t * bn * j..(t + 1) * bn * j];
+            for (((dy, y), tg), b) in dy.iter_mut().zip(y_t).zip(target).zip(0..) {
                 *dy = scale * (y - tg);
                 if t + 1 < steps {
                     *dy += self.dz[(b / j) * zw + b % j];
                 }
             }
-            let h_t = &self.dec_h[t * bn * h..(t + 1) * bn * h];
-            gemm(
-                h,
-                bn,
-                j,
-                View::transposed(h_t, h),
-                View::rows(&self.dy, j),
-                1.0,
-                &mut g[lay.out_w..lay.out_b],
-            );
-            for row in self.dy.chunks_exact(j) {
-                for (gb, d) in g[lay.out_b..lay.out_b + j].iter_mut().zip(row) {
-                    *gb += d;
-                }
-            }
             gemm(
                 bn,
                 j,
                 h,
-                View::rows(&self.dy, j),
+                View::rows(dy, j),
                 View::transposed(&w[lay.out_w..lay.out_b], j),
                 0.0,
                 &mut self.dh,
@@ -339,6 +331,7 @@ impl Pass {
             } else {
                 &self.dec_c[(t - 1) * bn * h..t * bn * h]
             };
+            let da = &mut self.dec_da[t * bn * h4..(t + 1) * bn * h4];
             cell_backward(
                 h,
                 &self.dec_gates[t * bn * h4..(t + 1) * bn * h4],
@@ -346,29 +339,39 @@ impl Pass {
                 c_prev,
                 &self.dh,
                 &mut self.dc,
-                &mut self.da,
+                da,
             );
-            let z = &self.dec_z[t * bn * zw..(t + 1) * bn * zw];
-            gemm(
-                zw,
-                bn,
-                h4,
-                View::transposed(z, zw),
-                View::rows(&self.da, h4),
-                1.0,
-                &mut g[lay.dec_w..lay.dec_b],
-            );
-            add_rows(&mut g[lay.dec_b..lay.dec_b + h4], &self.da);
             gemm(
                 bn,
                 h4,
                 zw,
-                View::rows(&self.da, h4),
+                View::rows(da, h4),
                 View::transposed(&w[lay.dec_w..lay.dec_b], h4),
                 0.0,
                 &mut self.dz,
             );
         }
+        let rows = steps * bn;
+        gemm(
+            h,
+            rows,
+            j,
+            View::transposed(&self.dec_h, h),
+            View::rows(&self.dec_dy, j),
+            1.0,
+            &mut g[lay.out_w..lay.out_b],
+        );
+        add_rows(&mut g[lay.out_b..lay.out_b + j], &self.dec_dy);
+        gemm(
+            zw,
+            rows,
+            h4,
+            View::transposed(&self.dec_z, zw),
+            View::rows(&self.dec_da, h4),
+            1.0,
+            &mut g[lay.dec_w..lay.dec_b],
+        );
+        add_rows(&mut g[lay.dec_b..lay.dec_b + h4], &self.dec_da);
         for b in 0..bn {
             let from = &self.dz[b * zw + j..(b + 1) * zw];
             self.dh[b * h..(b + 1) * h].copy_from_slice(from);
@@ -435,6 +438,26 @@ fn add_rows(acc: &mut [f32], rows: &[f32]) {
     }
 }
 
+/// Runs `$body`, a call of an `#[inline(always)]` function, compiled for AVX2 where the CPU
+/// has it (checked once per call, a cached load) and for the baseline otherwise. The
+/// operations are element-wise, so both give the same bits.
+macro_rules! widest {
+    ($name:ident, $body:expr) => {{
+        #[cfg(target_arch = "x86_64")]
+        {
+            #[target_feature(enable = "avx2")]
+            fn $name<R>(f: impl FnOnce() -> R) -> R {
+                f()
+            }
+            if std::is_x86_feature_detected!("avx2") {
+                // SAFETY: AVX2 was detected on this CPU just above.
+                return unsafe { $name(|| $body) };
+            }
+        }
+        $body
+    }};
+}
+
 /// One LSTM cell step for a batch: `gates` holds pre-activations on entry and activations
 /// on exit (input, forget, cell, output blocks of `h` each per row).
 fn cell_forward(
@@ -445,29 +468,43 @@ fn cell_forward(
     tc: &mut [f32],
     h_out: &mut [f32],
 ) {
-    for (b, row) in gates.chunks_exact_mut(4 * h).enumerate() {
-        let (ifo, rest) = row.split_at_mut(2 * h);
+    widest!(avx2, cell_forward_rows(h, gates, c_prev, c, tc, h_out))
+}
+
+#[inline(always)]
+fn cell_forward_rows(
+    h: usize,
+    gates: &mut [f32],
+    c_prev: &[f32],
+    c: &mut [f32],
+    tc: &mut [f32],
+    h_out: &mut [f32],
+) {
+    let rows = gates
+        .chunks_exact_mut(4 * h)
+        .zip(c_prev.chunks_exact(h))
+        .zip(c.chunks_exact_mut(h))
+        .zip(tc.chunks_exact_mut(h))
+        .zip(h_out.chunks_exact_mut(h));
+    for ((((row, cp), c), tc), ho) in rows {
+        let (input_forget, rest) = row.split_at_mut(2 * h);
         let (g, o) = rest.split_at_mut(h);
-        for x in ifo.iter_mut().chain(o.iter_mut()) {
+        for x in input_forget.iter_mut() {
+            *x = sigmoid(*x);
+        }
+        for x in o.iter_mut() {
             *x = sigmoid(*x);
         }
         for x in g.iter_mut() {
             *x = tanh(*x);
         }
-        let (i, f) = ifo.split_at(h);
-        let span = b * h..(b + 1) * h;
-        let (cp, c, tc, ho) = (
-            &c_prev[span.clone()],
-            &mut c[span.clone()],
-            &mut tc[span.clone()],
-            &mut h_out[span],
-        );
-        for k in 0..h {
-            c[k] = f[k] * cp[k] + i[k] * g[k];
+        let (i, f) = input_forget.split_at(h);
+        for ((((c, &cp), &f), &i), &g) in c.iter_mut().zip(cp).zip(f).zip(i).zip(g.iter()) {
+            *c = f * cp + i * g;
         }
-        for k in 0..h {
-            tc[k] = tanh(c[k]);
-            ho[k] = o[k] * tc[k];
+        for (((tc, ho), &c), &o) in tc.iter_mut().zip(ho.iter_mut()).zip(c.iter()).zip(o.iter()) {
+            *tc = tanh(c);
+            *ho = o * *tc;
         }
     }
 }
@@ -476,6 +513,19 @@ fn cell_forward(
 /// the cell state `dc` (replaced by the gradient at the previous cell state), the gradient at
 /// the gates' pre-activations `da`.
 fn cell_backward(
+    h: usize,
+    gates: &[f32],
+    tc: &[f32],
+    c_prev: &[f32],
+    dh: &[f32],
+    dc: &mut [f32],
+    da: &mut [f32],
+) {
+    widest!(avx2, cell_backward_rows(h, gates, tc, c_prev, dh, dc, da))
+}
+
+#[inline(always)]
+fn cell_backward_rows(
     h: usize,
     gates: &[f32],
     tc: &[f32],
