@@ -3,7 +3,9 @@
 //! this CPU (a 256 x 256 x 256 product): `cargo bench --bench verbs`.
 //!
 //! Each robot holds the 12 demonstrations of `paper_verbs` (hidden 32, 50 steps of 8 joints,
-//! two-word phrases); a training step is one Adam step on all 12 as one batch.
+//! two-word phrases); a training step is one Adam step on all 12 as one batch, and each
+//! measured call loads the batch once and takes [`EPOCHS`] steps, as training at the end of
+//! the phase loads once and takes thousands.
 
 use divan::Bencher;
 use divan::counter::ItemsCount;
@@ -59,6 +61,14 @@ fn learner(setup: &Setup, seed: u64) -> VerbLearner {
     l
 }
 
+/// Adam steps per loaded batch.
+const EPOCHS: u32 = 10;
+
+/// Samples processed per call for `robots` robots.
+const fn samples(robots: usize) -> usize {
+    robots * 12 * EPOCHS as usize
+}
+
 thread_local! {
     static PASS: RefCell<Pass> = RefCell::new(Pass::new());
 }
@@ -70,8 +80,8 @@ fn train_one_robot(bencher: Bencher) {
     let target = |t: u16| setup.targets[usize::from(t)].as_deref().unwrap();
     let mut pass = Pass::new();
     bencher
-        .counter(ItemsCount::new(12usize))
-        .bench_local(|| l.train(0..12, 1, target, &mut pass));
+        .counter(ItemsCount::new(samples(1)))
+        .bench_local(|| l.train(0..12, EPOCHS, target, &mut pass));
 }
 
 #[divan::bench(sample_count = 10, sample_size = 1)]
@@ -80,10 +90,10 @@ fn train_1000_robots(bencher: Bencher) {
     let mut robots: Vec<VerbLearner> = (0..1000).map(|i| learner(&setup, i)).collect();
     let target = |t: u16| setup.targets[usize::from(t)].as_deref().unwrap();
     bencher
-        .counter(ItemsCount::new(12_000usize))
+        .counter(ItemsCount::new(samples(1000)))
         .bench_local(|| {
             robots.par_iter_mut().for_each(|l| {
-                PASS.with_borrow_mut(|pass| l.train(0..12, 1, target, pass));
+                PASS.with_borrow_mut(|pass| l.train(0..12, EPOCHS, target, pass));
             })
         });
 }

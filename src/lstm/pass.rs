@@ -5,7 +5,7 @@
 //! each step's gates for the whole batch are one matrix product.
 
 use super::activation::{sigmoid, tanh};
-use super::gemm::{View, gemm};
+use super::gemm::{View, gemm, transpose};
 use super::{Layout, Seq2Seq, Shape};
 
 /// No word at this encoder step: phrases shorter than the batch's longest start late.
@@ -49,6 +49,8 @@ pub struct Pass {
     y: Vec<f32>,
     /// Gradient of every weight, in the model's layout.
     grads: Vec<f32>,
+    /// The recurrent and output weight matrices transposed, in the model's layout.
+    transposed: Vec<f32>,
     /// Gradient at the gates' pre-activations, batch x 4 hidden.
     da: Vec<f32>,
     /// Gradient at a decoder step's inputs, batch x (joints + hidden).
@@ -185,8 +187,8 @@ impl Pass {
                     h,
                     h4,
                     View::rows(&self.enc_h[(s - 1) * bn * h..s * bn * h], h),
-                    View::rows(&w[lay.enc_h..lay.enc_b], h4),
-                    1.0,
+                    &w[lay.enc_h..lay.enc_b],
+                    true,
                     gates,
                 );
             }
@@ -237,8 +239,8 @@ impl Pass {
                 zw,
                 h4,
                 View::rows(z, zw),
-                View::rows(&w[lay.dec_w..lay.dec_b], h4),
-                1.0,
+                &w[lay.dec_w..lay.dec_b],
+                true,
                 gates,
             );
             let (before, now) = self.dec_c.split_at_mut(t * bn * h);
@@ -265,8 +267,8 @@ impl Pass {
                 h,
                 j,
                 View::rows(h_t, h),
-                View::rows(&w[lay.out_w..lay.out_b], j),
-                1.0,
+                &w[lay.out_w..lay.out_b],
+                true,
                 y_t,
             );
         }
@@ -292,7 +294,15 @@ impl Pass {
         let lay = Layout::of(&shape);
         let w = &model.weights;
         fit(&mut self.grads, w.len());
-        let g = &mut self.grads;
+        fit(&mut self.transposed, w.len());
+        for (span, cols) in [
+            (lay.out_w..lay.out_b, j),
+            (lay.dec_w..lay.dec_b, h4),
+            (lay.enc_h..lay.enc_b, h4),
+        ] {
+            transpose(&w[span.clone()], cols, &mut self.transposed[span]);
+        }
+        let (g, wt) = (&mut self.grads, &self.transposed);
         let scale = 2.0 / self.y.len() as f32;
         self.dc.fill(0.0);
         let last = self.words.saturating_sub(1);
@@ -314,8 +324,8 @@ impl Pass {
                 j,
                 h,
                 View::rows(dy, j),
-                View::transposed(&w[lay.out_w..lay.out_b], j),
-                0.0,
+                &wt[lay.out_w..lay.out_b],
+                false,
                 &mut self.dh,
             );
             if t + 1 < steps {
@@ -346,8 +356,8 @@ impl Pass {
                 h4,
                 zw,
                 View::rows(da, h4),
-                View::transposed(&w[lay.dec_w..lay.dec_b], h4),
-                0.0,
+                &wt[lay.dec_w..lay.dec_b],
+                false,
                 &mut self.dz,
             );
         }
@@ -357,8 +367,8 @@ impl Pass {
             rows,
             j,
             View::transposed(&self.dec_h, h),
-            View::rows(&self.dec_dy, j),
-            1.0,
+            &self.dec_dy,
+            true,
             &mut g[lay.out_w..lay.out_b],
         );
         add_rows(&mut g[lay.out_b..lay.out_b + j], &self.dec_dy);
@@ -367,8 +377,8 @@ impl Pass {
             rows,
             h4,
             View::transposed(&self.dec_z, zw),
-            View::rows(&self.dec_da, h4),
-            1.0,
+            &self.dec_da,
+            true,
             &mut g[lay.dec_w..lay.dec_b],
         );
         add_rows(&mut g[lay.dec_b..lay.dec_b + h4], &self.dec_da);
@@ -411,8 +421,8 @@ impl Pass {
                     bn,
                     h4,
                     View::transposed(h_prev, h),
-                    View::rows(&self.da, h4),
-                    1.0,
+                    &self.da,
+                    true,
                     &mut g[lay.enc_h..lay.enc_b],
                 );
                 gemm(
@@ -420,8 +430,8 @@ impl Pass {
                     h4,
                     h,
                     View::rows(&self.da, h4),
-                    View::transposed(&w[lay.enc_h..lay.enc_b], h4),
-                    0.0,
+                    &wt[lay.enc_h..lay.enc_b],
+                    false,
                     &mut self.dh,
                 );
             }
@@ -438,20 +448,29 @@ fn add_rows(acc: &mut [f32], rows: &[f32]) {
     }
 }
 
-/// Runs `$body`, a call of an `#[inline(always)]` function, compiled for AVX2 where the CPU
-/// has it (checked once per call, a cached load) and for the baseline otherwise. The
-/// operations are element-wise, so both give the same bits.
+/// Runs `$body`, a call of an `#[inline(always)]` function, compiled for the widest vectors
+/// the CPU has (AVX-512, AVX2; checked per call, a cached load) and for the baseline
+/// otherwise. The operations are element-wise without fused multiply-adds, so every build
+/// gives the same bits.
 macro_rules! widest {
-    ($name:ident, $body:expr) => {{
+    ($body:expr) => {{
         #[cfg(target_arch = "x86_64")]
         {
-            #[target_feature(enable = "avx2")]
-            fn $name<R>(f: impl FnOnce() -> R) -> R {
+            #[target_feature(enable = "avx512f")]
+            fn avx512<R>(f: impl FnOnce() -> R) -> R {
                 f()
+            }
+            #[target_feature(enable = "avx2")]
+            fn avx2<R>(f: impl FnOnce() -> R) -> R {
+                f()
+            }
+            if std::is_x86_feature_detected!("avx512f") {
+                // SAFETY: AVX-512F was detected on this CPU just above.
+                return unsafe { avx512(|| $body) };
             }
             if std::is_x86_feature_detected!("avx2") {
                 // SAFETY: AVX2 was detected on this CPU just above.
-                return unsafe { $name(|| $body) };
+                return unsafe { avx2(|| $body) };
             }
         }
         $body
@@ -468,7 +487,7 @@ fn cell_forward(
     tc: &mut [f32],
     h_out: &mut [f32],
 ) {
-    widest!(avx2, cell_forward_rows(h, gates, c_prev, c, tc, h_out))
+    widest!(cell_forward_rows(h, gates, c_prev, c, tc, h_out))
 }
 
 #[inline(always)]
@@ -521,7 +540,7 @@ fn cell_backward(
     dc: &mut [f32],
     da: &mut [f32],
 ) {
-    widest!(avx2, cell_backward_rows(h, gates, tc, c_prev, dh, dc, da))
+    widest!(cell_backward_rows(h, gates, tc, c_prev, dh, dc, da))
 }
 
 #[inline(always)]
