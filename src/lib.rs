@@ -42,6 +42,7 @@ pub mod lms;
 pub mod lstm;
 pub mod motion;
 pub mod motivation;
+pub mod physics;
 pub mod projection;
 pub mod report;
 pub mod rng;

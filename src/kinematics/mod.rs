@@ -1,7 +1,12 @@
 //! Robot bodies from URDF: the tree of links and joints, its kinematic chains, and forward
 //! kinematics (f64, metres and radians).
 //!
-//! Pure code: no ECS. Meshes are ignored; only origins, axes and limits matter.
+//! Pure code: no ECS. Meshes and collision shapes are ignored: kinematics needs origins, axes
+//! and limits, and physics the links' [`Inertial`]s.
+
+mod matter;
+
+pub use matter::Inertial;
 
 use glam::{DAffine3, DQuat, DVec3, EulerRot};
 use rand::Rng;
@@ -80,6 +85,8 @@ pub struct Body {
     pub name: String,
     /// Link names, by index.
     pub links: Vec<String>,
+    /// Each link's mass properties, by link index.
+    pub inertials: Vec<Inertial>,
     /// The joints.
     pub joints: Vec<Joint>,
     /// Index of the root link (the one no joint moves).
@@ -202,6 +209,7 @@ impl Body {
         Ok(Self {
             name: robot.name,
             links,
+            inertials: robot.links.iter().map(Inertial::of).collect(),
             joints,
             root,
         })
@@ -387,7 +395,7 @@ mod tests {
     use super::*;
     use std::f64::consts::FRAC_PI_2;
 
-    const ARM: &str = include_str!("../assets/reachy_arm.urdf");
+    const ARM: &str = include_str!("../../assets/reachy_arm.urdf");
 
     fn right_arm() -> (Body, Chain) {
         let body = Body::from_urdf(ARM).unwrap();

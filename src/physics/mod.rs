@@ -1,0 +1,136 @@
+//! Physics with rapier3d: how a gesture moves the robot's arm and the objects on its table.
+//!
+//! Two modes, chosen per scenario: [`Physics::Kinematic`] (the arm follows its trajectory
+//! exactly and objects move only when held: no simulation, for populations) and
+//! [`Physics::Dynamic`], where a [`Lab`] holds one rapier world of robot scenes. In a scene the
+//! whole URDF tree is a multibody on a fixed root (the links' URDF masses and inertias), its
+//! joints driven by position motors that track the gesture's joint angles (the servos
+//! compensate gravity). The links do not touch objects: reaching for an object puts the tip
+//! where it stands, and contact there would fling it before the gripper closes. Objects are
+//! rigid bodies resting on a table, and the caregiver's open hand is a small fixed plate.
+//! When the gripper closes with an object near the tip, the object is held (it follows the tip); when the
+//! gripper opens, it is let go and falls, onto the hand where it was given.
+//!
+//! Pure code: no ECS. Units: metres, seconds, radians, kilograms.
+
+mod rig;
+
+pub use rig::Dynamics;
+
+use crate::kinematics::Body;
+use crate::motion::{Arm, Scene};
+use glam::{DVec3, Vec3};
+use rapier3d::prelude::*;
+use rig::Rig;
+use serde::{Deserialize, Serialize};
+
+/// How gestures move things.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Physics {
+    /// The arm follows its trajectory exactly; objects move only when held.
+    #[default]
+    Kinematic,
+    /// Motors track the trajectory in a rapier world; held objects follow the tip, dropped
+    /// ones fall.
+    Dynamic,
+}
+
+/// One rapier world holding `scenes` robot scenes side by side, each the same body, arm and
+/// table of objects, far enough apart not to meet.
+pub struct Lab {
+    world: PhysicsWorld,
+    rigs: Vec<Rig>,
+    dynamics: Dynamics,
+}
+
+impl Lab {
+    /// A world of `scenes` copies of `body` (driven through `arm`) with objects centred at
+    /// `objects` (root frame), standing on a table below them, and the caregiver's open hand
+    /// where `scene` puts it.
+    pub fn new(
+        body: &Body,
+        arm: &Arm,
+        objects: &[DVec3],
+        scene: &Scene,
+        scenes: usize,
+        dynamics: Dynamics,
+    ) -> Self {
+        let mut world = PhysicsWorld::new();
+        // URDF frames are z-up; rapier's default gravity points down y.
+        world.gravity = Vec3::new(0.0, 0.0, -9.81);
+        world.integration_parameters.dt = dynamics.dt as f32;
+        world.integration_parameters.num_solver_iterations = dynamics.solver_iterations.max(1);
+        let rigs = (0..scenes)
+            .map(|s| {
+                let origin = Vec3::new(0.0, s as f32 * dynamics.spacing as f32, 0.0);
+                Rig::build(&mut world, body, arm, objects, scene, origin, &dynamics)
+            })
+            .collect();
+        Self {
+            world,
+            rigs,
+            dynamics,
+        }
+    }
+
+    /// Robot scenes in the world.
+    pub fn scenes(&self) -> usize {
+        self.rigs.len()
+    }
+
+    /// Sets scene `scene`'s motor targets to `pose` (the arm's movable joints in order, then
+    /// the gripper, as in a [`Trajectory`](crate::motion::Trajectory) row).
+    pub fn drive(&mut self, scene: usize, pose: &[f64]) {
+        self.rigs[scene].drive(&mut self.world, pose, &self.dynamics);
+    }
+
+    /// Advances every scene by one time step, grasping and releasing as the grippers say.
+    pub fn step(&mut self) {
+        for rig in &mut self.rigs {
+            rig.hold(&mut self.world, &self.dynamics);
+        }
+        self.world.step();
+    }
+
+    /// Plays `angles` (one row per sample) in scene `scene`, each sample held for the
+    /// configured steps, then lets the scene settle; other scenes keep their targets.
+    /// Returns the tip's path as executed, one point per sample (root frame).
+    pub fn perform(&mut self, scene: usize, angles: &[Vec<f64>]) -> Vec<[f64; 3]> {
+        let mut path = Vec::with_capacity(angles.len());
+        for pose in angles {
+            self.drive(scene, pose);
+            for _ in 0..self.dynamics.steps_per_sample {
+                self.step();
+            }
+            path.push(self.tip(scene).to_array());
+        }
+        for _ in 0..self.dynamics.settle_steps {
+            self.step();
+        }
+        path
+    }
+
+    /// The tip's position in scene `scene`, in that robot's root frame.
+    pub fn tip(&self, scene: usize) -> DVec3 {
+        self.rigs[scene].tip(&self.world)
+    }
+
+    /// Object `object`'s centre in scene `scene`, in that robot's root frame.
+    pub fn object(&self, scene: usize, object: usize) -> DVec3 {
+        self.rigs[scene].object(&self.world, object)
+    }
+
+    /// The object scene `scene` holds, if any.
+    pub fn held(&self, scene: usize) -> Option<usize> {
+        self.rigs[scene].held()
+    }
+
+    /// The arm's joint positions in scene `scene` (movable joints in order, then gripper).
+    pub fn joints(&self, scene: usize) -> Vec<f64> {
+        self.rigs[scene].joints(&self.world)
+    }
+}
+
+#[cfg(test)]
+mod tests;

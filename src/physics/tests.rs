@@ -1,0 +1,116 @@
+use super::*;
+use crate::kinematics::Body;
+use crate::lexicon::Gesture;
+use crate::motion::{Arm, Scene, plan};
+
+fn reachy() -> (Body, Arm) {
+    let text = include_str!("../../assets/reachy_arm.urdf");
+    let body = Body::from_urdf(text).expect("bundled URDF parses");
+    let arm = Arm::new(&body, "right_tip", "r_gripper").expect("the right arm");
+    (body, arm)
+}
+
+/// Two objects on the table in front of the robot.
+const OBJECTS: [DVec3; 2] = [DVec3::new(0.40, -0.30, 0.90), DVec3::new(0.45, -0.15, 0.90)];
+
+fn lab(body: &Body, arm: &Arm, scenes: usize) -> Lab {
+    Lab::new(
+        body,
+        arm,
+        &OBJECTS,
+        &Scene::default(),
+        scenes,
+        Dynamics::default(),
+    )
+}
+
+fn gesture(body: &Body, arm: &Arm, gesture: Gesture) -> Vec<Vec<f64>> {
+    plan(body, arm, gesture, OBJECTS[0], &Scene::default(), 50)
+        .expect("object 0 is reachable")
+        .angles
+}
+
+#[test]
+fn the_arm_tracks_a_planned_gesture() {
+    let (body, arm) = reachy();
+    let planned = plan(
+        &body,
+        &arm,
+        Gesture::Point,
+        OBJECTS[0],
+        &Scene::default(),
+        50,
+    )
+    .unwrap();
+    let mut lab = lab(&body, &arm, 1);
+    let path = lab.perform(0, &planned.angles);
+    let worst = path
+        .iter()
+        .zip(&planned.path)
+        .map(|(a, b)| DVec3::from(*a).distance(DVec3::from(*b)))
+        .fold(0.0, f64::max);
+    assert!(worst < 0.03, "the tip lags {worst} m behind the plan");
+    let end = lab
+        .tip(0)
+        .distance(DVec3::from(*planned.path.last().unwrap()));
+    assert!(end < 0.005, "the tip settles {end} m from the plan");
+    let joints = lab.joints(0);
+    for (got, want) in joints.iter().zip(planned.angles.last().unwrap()) {
+        assert!((got - want).abs() < 0.01, "{joints:?}");
+    }
+}
+
+#[test]
+fn a_taken_object_ends_near_the_body() {
+    let (body, arm) = reachy();
+    let mut lab = lab(&body, &arm, 1);
+    lab.perform(0, &gesture(&body, &arm, Gesture::Take));
+    assert_eq!(lab.held(0), Some(0), "the gripper still holds it");
+    let off = lab.object(0, 0).distance(Scene::default().body_point);
+    assert!(off < 0.06, "taken object {off} m from the body point");
+    assert!(
+        lab.object(0, 1).distance(OBJECTS[1]) < 0.01,
+        "the other stays put"
+    );
+}
+
+#[test]
+fn a_given_object_ends_in_the_caregivers_hand() {
+    let (body, arm) = reachy();
+    let mut lab = lab(&body, &arm, 1);
+    lab.perform(0, &gesture(&body, &arm, Gesture::Give));
+    assert_eq!(lab.held(0), None, "let go");
+    let off = lab.object(0, 0).distance(Scene::default().caregiver_hand);
+    assert!(off < 0.08, "given object {off} m from the caregiver's hand");
+}
+
+#[test]
+fn a_dropped_object_falls_to_the_floor() {
+    let (body, arm) = reachy();
+    let mut lab = lab(&body, &arm, 1);
+    let mut take = gesture(&body, &arm, Gesture::Take);
+    lab.perform(0, &take);
+    assert_eq!(lab.held(0), Some(0));
+    // Open the gripper at the body point, beside the table.
+    let last = take.len() - 1;
+    take[last][7] = Dynamics::default().gripper.0;
+    lab.perform(0, &take[last..]);
+    assert_eq!(lab.held(0), None);
+    let z = lab.object(0, 0).z;
+    let floor = Dynamics::default().object_half_size;
+    assert!((z - floor).abs() < 0.01, "fell to {z}");
+}
+
+#[test]
+fn scenes_in_one_world_do_not_meet() {
+    let (body, arm) = reachy();
+    let mut lab = lab(&body, &arm, 3);
+    lab.perform(1, &gesture(&body, &arm, Gesture::Take));
+    assert_eq!(
+        (lab.held(0), lab.held(1), lab.held(2)),
+        (None, Some(0), None)
+    );
+    for scene in [0, 2] {
+        assert!(lab.object(scene, 0).distance(OBJECTS[0]) < 0.01);
+    }
+}
