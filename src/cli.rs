@@ -3,6 +3,7 @@
 use crate::error::Error;
 use crate::experiment;
 use crate::kinematics::Body;
+use crate::physics::Physics;
 use crate::report::{RunLog, human_summary, prepare_output, summarize_points, write_outputs};
 use crate::scenario::{self, Setup};
 use clap::{Parser, Subcommand};
@@ -40,6 +41,10 @@ pub enum Command {
         /// Worker threads (default: all cores); results do not depend on it.
         #[arg(long)]
         threads: Option<usize>,
+        /// How gestures move things, overriding the file's `robot.physics`: kinematic or
+        /// dynamic.
+        #[arg(long)]
+        physics: Option<Physics>,
     },
     /// Parse and validate a scenario; print what it would run.
     Check {
@@ -202,6 +207,7 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
             seed,
             out,
             threads,
+            physics,
         } => {
             if reps == Some(0) {
                 return Err(Error::Usage("--reps must be at least 1".into()));
@@ -216,6 +222,9 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
                 }
                 if let Some(reps) = reps {
                     point.setup.reps = reps;
+                }
+                if let Some(physics) = physics {
+                    point.setup.robot.physics = physics;
                 }
             }
             let name = points

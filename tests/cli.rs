@@ -89,7 +89,7 @@ fn unknown_field() {
 fn missing_required_field() {
     let dir = tempfile::tempdir().unwrap();
     let path = variant(dir.path(), "missing.ron", "    iterations: 300,\n", "");
-    assert_rejected(&path, "50:1", "missing field named `iterations`");
+    assert_rejected(&path, "51:1", "missing field named `iterations`");
 }
 
 #[test]
@@ -169,6 +169,7 @@ fn bad_flags() {
         &["run", "scenarios/paper_control.ron", "--reps", "0"],
         &["run", "scenarios/paper_control.ron", "--reps", "-2"],
         &["run", "scenarios/paper_control.ron", "--threads", "0"],
+        &["run", "scenarios/paper_control.ron", "--physics", "wobbly"],
         &["run"],
         &["fly"],
     ] {
@@ -310,6 +311,50 @@ fn run_writes_its_files_and_is_identical_across_thread_counts() {
     let svg = std::fs::read_to_string(one.join("reward.svg")).unwrap();
     assert!(svg.starts_with("<svg") && svg.contains("words_and_actions"));
     assert!(!one.join(".summary.json.tmp").exists());
+}
+
+/// Mean reward over the last 100 iterations of the words-and-actions condition, from a
+/// `paper_motor` run with `extra` flags and `scenario` (default: the bundled file).
+fn late_reward(dir: &Path, scenario: &Path, extra: &[&str]) -> f64 {
+    let out = dir.join(format!("o{}", extra.join("_")));
+    let mut args = vec![
+        "run",
+        scenario.to_str().unwrap(),
+        "--reps",
+        "4",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let run = motorlex(&args);
+    assert_eq!(run.status.code(), Some(0), "{}", text(&run.stderr));
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+    let curve: Vec<f64> = summary["conditions"][0]["reward_curve"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    curve[curve.len() - 100..].iter().sum::<f64>() / 100.0
+}
+
+#[test]
+fn dynamic_physics_decides_whether_a_grasp_holds() {
+    let dir = tempfile::tempdir().unwrap();
+    let motor = Path::new("scenarios/paper_motor.ron");
+    let kinematic = late_reward(dir.path(), motor, &[]);
+    let dynamic = late_reward(dir.path(), motor, &["--physics", "dynamic"]);
+    assert!(kinematic > 0.5 && dynamic > 0.5, "{kinematic} {dynamic}");
+    // A gripper that must close within 0.1 mm of an object's centre never holds one: alone,
+    // the robot's takes fail, but only where physics decides them.
+    let slippery = dir.path().join("slippery.ron");
+    let text =
+        bundled("scenarios/paper_motor.ron").replace("grasp_radius: 0.05", "grasp_radius: 0.0001");
+    std::fs::write(&slippery, text).unwrap();
+    assert_eq!(late_reward(dir.path(), &slippery, &[]), kinematic);
+    let failing = late_reward(dir.path(), &slippery, &["--physics", "dynamic"]);
+    assert!(failing < 0.0, "takes should fail: late reward {failing}");
 }
 
 #[test]

@@ -1,14 +1,19 @@
 //! The paper's three scenarios, end to end through the library, against the acceptance
-//! ranges of the foundation (seed 1, 20 reps).
+//! ranges of the foundation (seed 1, 20 reps), in both physics modes.
 
 use motorlex::experiment;
+use motorlex::physics::Physics;
 use motorlex::report::{ConditionSummary, Summary, summarize};
 use motorlex::scenario;
 use std::path::Path;
 use std::sync::Arc;
 
-fn run(file: &str) -> Summary {
-    let setup = Arc::new(scenario::load(Path::new(file)).expect("bundled scenarios are valid"));
+const MODES: [Physics; 2] = [Physics::Kinematic, Physics::Dynamic];
+
+fn run(file: &str, physics: Physics) -> Summary {
+    let mut setup = scenario::load(Path::new(file)).expect("bundled scenarios are valid");
+    setup.robot.physics = physics;
+    let setup = Arc::new(setup);
     let results = experiment::run(&setup, setup.reps, 2, &|_| ()).unwrap();
     summarize(&setup, setup.reps, &results).summary
 }
@@ -29,13 +34,19 @@ fn best(values: &[(String, f64)]) -> (&str, f64) {
 
 #[test]
 fn control_converges_like_fig_5a_and_names_win_table_1() {
-    let summary = run("scenarios/paper_control.ron");
+    for physics in MODES {
+        control(physics);
+    }
+}
+
+fn control(physics: Physics) {
+    let summary = run("scenarios/paper_control.ron", physics);
     let words = condition(&summary, "words_only");
     assert_eq!(words.reward_curve.len(), 300);
     let at = words.convergence[0].iteration.expect("converges");
     assert!(
         (50.0..=75.0).contains(&at),
-        "convergence at {at} (paper: 62)"
+        "{physics:?}: convergence at {at} (paper: 62)"
     );
     let objects = ["cup", "milk", "apple", "orange", "car", "bear"];
     assert_eq!(words.qtable.contexts.len(), 3, "one context per need");
@@ -57,7 +68,13 @@ fn control_converges_like_fig_5a_and_names_win_table_1() {
 
 #[test]
 fn motor_converges_twice_like_fig_5b_and_takes_when_alone_table_2() {
-    let summary = run("scenarios/paper_motor.ron");
+    for physics in MODES {
+        motor(physics);
+    }
+}
+
+fn motor(physics: Physics) {
+    let summary = run("scenarios/paper_motor.ron", physics);
     let motor = condition(&summary, "words_and_actions");
     let phases: Vec<_> = motor
         .convergence
@@ -69,11 +86,11 @@ fn motor_converges_twice_like_fig_5b_and_takes_when_alone_table_2() {
     let second = motor.convergence[1].iteration.expect("second convergence");
     assert!(
         (47.0..=71.0).contains(&first),
-        "first convergence at {first} (paper: 59)"
+        "{physics:?}: first convergence at {first} (paper: 59)"
     );
     assert!(
         (145.0..=200.0).contains(&second),
-        "second convergence at {second} (paper: 173)"
+        "{physics:?}: second convergence at {second} (paper: 173)"
     );
     let absent: Vec<_> = motor
         .qtable
@@ -83,13 +100,19 @@ fn motor_converges_twice_like_fig_5b_and_takes_when_alone_table_2() {
         .collect();
     assert_eq!(absent.len(), 3, "one caregiver-absent context per need");
     for row in absent {
-        assert_eq!(best(&row.values.0).0, "take", "{}", row.label);
+        assert_eq!(best(&row.values.0).0, "take", "{physics:?}: {}", row.label);
     }
 }
 
 #[test]
 fn gestures_enlarge_the_vocabulary_like_fig_7() {
-    let summary = run("scenarios/paper_vocabulary.ron");
+    for physics in MODES {
+        vocabulary(physics);
+    }
+}
+
+fn vocabulary(physics: Physics) {
+    let summary = run("scenarios/paper_vocabulary.ron", physics);
     let (words, motor) = (
         condition(&summary, "words_only"),
         condition(&summary, "words_and_actions"),
@@ -107,14 +130,14 @@ fn gestures_enlarge_the_vocabulary_like_fig_7() {
             t.metric == "vocabulary.total" && t.a == "words_only" && t.b == "words_and_actions"
         })
         .expect("a Welch test of the total vocabulary");
-    assert!(test.p < 0.001, "p = {}", test.p);
+    assert!(test.p < 0.001, "{physics:?}: p = {}", test.p);
     assert!(test.t.unwrap() < 0.0);
 }
 
 #[test]
 fn conditions_keep_their_streams_across_files() {
-    let alone = run("scenarios/paper_control.ron");
-    let both = run("scenarios/paper_vocabulary.ron");
+    let alone = run("scenarios/paper_control.ron", Physics::Kinematic);
+    let both = run("scenarios/paper_vocabulary.ron", Physics::Kinematic);
     assert_eq!(
         condition(&alone, "words_only"),
         condition(&both, "words_only")

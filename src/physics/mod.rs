@@ -18,7 +18,8 @@ mod rig;
 pub use rig::Dynamics;
 
 use crate::kinematics::Body;
-use crate::motion::{Arm, Scene};
+use crate::lexicon::Gesture;
+use crate::motion::{Arm, Scene, Trajectory};
 use glam::{DVec3, Vec3};
 use rapier3d::prelude::*;
 use rig::Rig;
@@ -34,6 +35,20 @@ pub enum Physics {
     /// Motors track the trajectory in a rapier world; held objects follow the tip, dropped
     /// ones fall.
     Dynamic,
+}
+
+impl std::str::FromStr for Physics {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "kinematic" => Ok(Self::Kinematic),
+            "dynamic" => Ok(Self::Dynamic),
+            other => Err(format!(
+                "\"{other}\" is not a physics mode: kinematic or dynamic"
+            )),
+        }
+    }
 }
 
 /// One rapier world holding `scenes` robot scenes side by side, each the same body, arm and
@@ -111,6 +126,33 @@ impl Lab {
         path
     }
 
+    /// Carries out `gesture` at object `target` in scene `scene` by playing `planned`, and
+    /// says whether it did what the gesture does: a point always does; hold ends with the
+    /// object in the hand, take with it held near `scene_points.body_point`, give with it let
+    /// go within reach of `scene_points.caregiver_hand`. The table is tidied afterwards.
+    pub fn carry_out(
+        &mut self,
+        scene: usize,
+        gesture: Gesture,
+        target: usize,
+        planned: &Trajectory,
+        scene_points: &Scene,
+    ) -> bool {
+        /// How near its destination a carried object must end, metres.
+        const NEAR: f64 = 0.1;
+        self.perform(scene, &planned.angles);
+        let held = self.held(scene) == Some(target);
+        let at = self.object(scene, target);
+        let done = match gesture {
+            Gesture::Point => true,
+            Gesture::Hold => held,
+            Gesture::Take => held && at.distance(scene_points.body_point) < NEAR,
+            Gesture::Give => !held && at.distance(scene_points.caregiver_hand) < NEAR,
+        };
+        self.tidy(scene);
+        done
+    }
+
     /// The tip's position in scene `scene`, in that robot's root frame.
     pub fn tip(&self, scene: usize) -> DVec3 {
         self.rigs[scene].tip(&self.world)
@@ -119,6 +161,12 @@ impl Lab {
     /// Object `object`'s centre in scene `scene`, in that robot's root frame.
     pub fn object(&self, scene: usize, object: usize) -> DVec3 {
         self.rigs[scene].object(&self.world, object)
+    }
+
+    /// Scene `scene`'s hand lets go of what it holds and every object is put back on its
+    /// place, at rest (the caregiver tidies the table).
+    pub fn tidy(&mut self, scene: usize) {
+        self.rigs[scene].tidy(&mut self.world);
     }
 
     /// The object scene `scene` holds, if any.

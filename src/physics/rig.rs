@@ -47,8 +47,8 @@ impl Default for Dynamics {
             steps_per_sample: 4,
             solver_iterations: 1,
             settle_steps: 60,
-            stiffness: 40000.0,
-            damping: 400.0,
+            stiffness: 10000.0,
+            damping: 200.0,
             object_half_size: 0.025,
             object_mass: 0.1,
             grasp_radius: 0.05,
@@ -86,6 +86,8 @@ pub(super) struct Rig {
     tip: (RigidBodyHandle, Pose),
     /// The objects, by index.
     objects: Vec<RigidBodyHandle>,
+    /// Where each object stands on the table (world frame).
+    places: Vec<Vec3>,
     /// The commanded gripper position, and whether it was closed at the last grasp check.
     gripper: (f64, bool),
     held: Option<Held>,
@@ -221,6 +223,7 @@ impl Rig {
             axes,
             tip,
             objects: cubes,
+            places: objects.iter().map(|&p| origin + p.as_vec3()).collect(),
             gripper: (open, false),
             held: None,
         }
@@ -292,6 +295,19 @@ impl Rig {
 
     pub(super) fn object(&self, world: &PhysicsWorld, object: usize) -> DVec3 {
         (world.bodies[self.objects[object]].translation() - self.origin).as_dvec3()
+    }
+
+    /// Lets go of any held object and puts every object back on its place, at rest.
+    pub(super) fn tidy(&mut self, world: &mut PhysicsWorld) {
+        if let Some(held) = self.held.take() {
+            set_held(world, self.objects[held.object], false);
+        }
+        for (&handle, &place) in self.objects.iter().zip(&self.places) {
+            let body = &mut world.bodies[handle];
+            body.set_position(Pose::from_translation(place), true);
+            body.set_linvel(Vec3::ZERO, true);
+            body.set_angvel(Vec3::ZERO, true);
+        }
     }
 
     pub(super) fn held(&self) -> Option<usize> {

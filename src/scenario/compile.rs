@@ -270,6 +270,34 @@ pub(super) fn compile(s: &Scenario, scenario_path: &Path) -> Result<Setup, Probl
         at("trajectory_steps"),
         || "trajectory_steps must be at least 2".into(),
     );
+    let d = &r.dynamics;
+    for (f, v) in [
+        ("dt", d.dt),
+        ("stiffness", d.stiffness),
+        ("damping", d.damping),
+        ("object_half_size", d.object_half_size),
+        ("object_mass", d.object_mass),
+        ("grasp_radius", d.grasp_radius),
+        ("spacing", d.spacing),
+    ] {
+        check(
+            &mut p,
+            v > 0.0 && v.is_finite(),
+            vec![Field("robot"), Field("dynamics"), Field(f)],
+            || format!("{f} must be positive, not {v}"),
+        );
+    }
+    for (f, v) in [
+        ("steps_per_sample", d.steps_per_sample),
+        ("solver_iterations", d.solver_iterations),
+    ] {
+        check(
+            &mut p,
+            v >= 1,
+            vec![Field("robot"), Field("dynamics"), Field(f)],
+            || format!("{f} must be at least 1"),
+        );
+    }
     check(&mut p, r.h >= 1.0 && r.h.is_finite(), at("h"), || {
         format!("h must be at least 1, not {}", r.h)
     });

@@ -12,6 +12,7 @@ pub use setup::{CaregiverParams, ConditionSetup, ObjectSetup, Setup};
 
 use crate::error::{Diagnostics, Located};
 use crate::lexicon::Gesture;
+use crate::physics::{Dynamics, Physics};
 use crate::verbs::Training;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -230,6 +231,10 @@ pub struct Robot {
     pub gripper: String,
     /// Samples per gesture trajectory (>= 2).
     pub trajectory_steps: u32,
+    /// How gestures move things: `kinematic` (exactly as planned) or `dynamic` (rapier3d).
+    pub physics: Physics,
+    /// Parameters of `dynamic` physics.
+    pub dynamics: Dynamics,
     /// The bandit's h of Eq. 2 (>= 1): values converge to h times the reward.
     pub h: f32,
     /// Probability of a uniformly random word or gesture instead of the greedy one (0..=1).
@@ -258,6 +263,8 @@ impl Default for Robot {
             arm_tip: "right_tip".to_owned(),
             gripper: "r_gripper".to_owned(),
             trajectory_steps: 50,
+            physics: Physics::Kinematic,
+            dynamics: Dynamics::default(),
             h: 4.0,
             epsilon: 0.0,
             initial_q: (0.0, 1.0),

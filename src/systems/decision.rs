@@ -1,9 +1,11 @@
 //! Decision and action stages: the robot picks what to do, and its gestures act on objects.
 
+use crate::lexicon::Gesture;
+use crate::motion::Scene as MotionScene;
 use crate::robot::{Act, Arm, aim, context_of};
 use crate::world::{
     Affordance, Attempt, History, Intent, Memory, Motivation, Percept, Repertoire, Rules, Sight,
-    Stream, Threading,
+    Stream, Threading, Workspace,
 };
 use bevy_ecs::prelude::*;
 use rand::RngExt;
@@ -81,22 +83,39 @@ pub fn decide(
 }
 
 /// Carries out gestures: a target out of reach defeats a gesture that needs reach; a take
-/// within reach brings the object to the robot. A gesture made records its trajectory.
+/// within reach brings the object to the robot. A gesture made records its trajectory. In
+/// `dynamic` physics the arm plays the trajectory in the robot's rapier scene, and a hold,
+/// take or give whose grasp or carry fails there fails.
 pub fn act(
     rules: Res<Rules>,
     threading: Res<Threading>,
-    mut robots: Query<(&Intent, &Percept, &mut Attempt)>,
+    mut robots: Query<(&Intent, &Percept, &mut Attempt, Option<&mut Workspace>)>,
 ) {
     let setup = &rules.setup;
     let objects = setup.objects.len();
-    each!(threading, robots, |(intent, percept, mut attempt)| {
+    each!(threading, robots, |(
+        intent,
+        percept,
+        mut attempt,
+        workspace,
+    )| {
         *attempt = match intent.act {
             Act::Gesture(gesture, target) => {
-                let reached = !gesture.needs_reach() || percept.within_reach & (1 << target) != 0;
-                let taken = (reached && gesture == crate::lexicon::Gesture::Take).then_some(target);
+                let mut reached =
+                    !gesture.needs_reach() || percept.within_reach & (1 << target) != 0;
                 let index = gesture as usize * objects + usize::from(target);
-                let planned = setup.gestures.get(index).is_some_and(Option::is_some);
-                let trajectory = (reached && planned).then_some(index as u16);
+                let planned = setup.gestures.get(index).and_then(Option::as_ref);
+                if let (true, Some(planned), Some(mut workspace)) = (reached, planned, workspace) {
+                    reached = workspace.0.carry_out(
+                        0,
+                        gesture,
+                        usize::from(target),
+                        planned,
+                        &MotionScene::default(),
+                    );
+                }
+                let taken = (reached && gesture == Gesture::Take).then_some(target);
+                let trajectory = (reached && planned.is_some()).then_some(index as u16);
                 Attempt {
                     reached,
                     taken,

@@ -6,7 +6,9 @@ use crate::lstm::Pass;
 use crate::motion::tip_path;
 use crate::scenario::Setup;
 use crate::verbs::{self, CommandKind, Phrase, Training, Trial, content_words, path_distance};
-use crate::world::{Attempt, Exchange, Instructions, Rules, Threading, Trials, Verbs, Wards};
+use crate::world::{
+    Attempt, Exchange, Instructions, Rules, Threading, Trials, Verbs, Wards, Workspace,
+};
 use bevy_ecs::prelude::*;
 use std::cell::RefCell;
 
@@ -106,19 +108,25 @@ pub fn issue_commands(
 }
 
 /// Each robot runs its model on its commands (one batch) and executes the generated angles
-/// through its arm; a command naming a gesture is compared, step by step, with the path of
+/// through its arm (in dynamic physics, played by its motors in its rapier scene); a command
+/// naming a gesture is compared, step by step, with the path of
 /// that gesture as the arm plans it (the demonstrated one, for a trained command).
 pub fn execute_commands(
     rules: Res<Rules>,
     threading: Res<Threading>,
-    mut robots: Query<(&Verbs, &Instructions, &mut Trials)>,
+    mut robots: Query<(&Verbs, &Instructions, &mut Trials, Option<&mut Workspace>)>,
 ) {
     let setup = &rules.setup;
     let Some((body, arm)) = setup.limb.as_deref() else {
         return;
     };
     let objects = setup.objects.len();
-    each!(threading, robots, |(verbs, commands, mut trials)| {
+    each!(threading, robots, |(
+        verbs,
+        commands,
+        mut trials,
+        mut workspace,
+    )| {
         let shape = verbs.0.model().shape();
         let phrases: Vec<Phrase> = commands.0.iter().map(|c| c.words.clone()).collect();
         trials.0 = PASS.with_borrow_mut(|pass| {
@@ -134,7 +142,15 @@ pub fn execute_commands(
                         .chunks_exact(shape.joints)
                         .map(|p| p.iter().map(|&a| f64::from(a)).collect())
                         .collect();
-                    let path = tip_path(body, arm, poses.iter().map(Vec::as_slice));
+                    // In dynamic physics the arm plays the trajectory; the path is the tip's.
+                    let path = match workspace.as_mut() {
+                        Some(workspace) => {
+                            let path = workspace.0.perform(0, &poses);
+                            workspace.0.tidy(0);
+                            path
+                        }
+                        None => tip_path(body, arm, poses.iter().map(Vec::as_slice)),
+                    };
                     let planned = match (command.kind, command.gesture, command.object) {
                         (CommandKind::Trained | CommandKind::Novel, Some(g), Some(o)) => {
                             setup.gestures[g as usize * objects + usize::from(o)].as_ref()

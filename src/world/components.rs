@@ -1,11 +1,14 @@
 //! Components of robots, their needs, objects and caregivers, and the world's resources.
 //!
-//! Every component is serde-serializable: a world's whole state can be written out.
+//! Every component but [`Workspace`] is serde-serializable: a world's whole state can be written
+//! out. A robot's rapier scene is rebuilt from the setup and tidied after every gesture, so
+//! between gestures it holds nothing the snapshot lacks.
 
 use crate::bandit::ContextualBandit;
 use crate::caregiver::{CaregiverMemory, PresenceSchedule, Stimulus};
 use crate::lexicon::{Gesture, WordId, WordSet};
 use crate::lms::Lms;
+use crate::physics::Lab;
 use crate::rng::AgentRng;
 use crate::robot::{Act, Arms};
 use crate::scenario::Setup;
@@ -15,6 +18,10 @@ use glam::Vec3;
 use serde::{Deserialize, Serialize};
 use smallvec::SmallVec;
 use std::sync::Arc;
+
+/// A robot's rapier scene, in `dynamic` physics only: its arm and its table's objects.
+#[derive(Component)]
+pub struct Workspace(pub Box<Lab>);
 
 /// Which repetition and which robot of it an entity is.
 #[derive(Component, Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]

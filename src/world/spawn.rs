@@ -6,11 +6,14 @@ use crate::caregiver::{CaregiverMemory, CaregiverMind};
 use crate::lexicon::{Gesture, WordSet};
 use crate::lms::Lms;
 use crate::lstm::{Adam, Shape};
+use crate::motion::Scene as MotionScene;
+use crate::physics::{Lab, Physics};
 use crate::rng::{Role, stream};
 use crate::robot::{Act, Arm, Arms};
 use crate::scenario::{MemoryScope, Setup, Table};
 use crate::verbs::VerbLearner;
 use bevy_ecs::prelude::*;
+use glam::DVec3;
 use std::sync::Arc;
 
 /// Gives every robot's history room for the whole run, once all robots are spawned, so that
@@ -181,6 +184,22 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                     ),
                 ))
                 .id();
+            if let (Physics::Dynamic, Some(limb)) = (setup.robot.physics, &setup.limb) {
+                let places: Vec<DVec3> = setup
+                    .objects
+                    .iter()
+                    .map(|o| o.position.as_dvec3())
+                    .collect();
+                let lab = Lab::new(
+                    &limb.0,
+                    &limb.1,
+                    &places,
+                    &MotionScene::default(),
+                    1,
+                    setup.robot.dynamics,
+                );
+                world.entity_mut(robot).insert(Workspace(Box::new(lab)));
+            }
             if let (Some(model), Some(limb)) = (&setup.verb_model, &setup.limb) {
                 let shape = Shape {
                     hidden: model.hidden as usize,
