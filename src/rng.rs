@@ -18,6 +18,8 @@ pub enum Role {
     Pairing = 3,
     /// A robot's verb model (its initial weights and new words' rows).
     Verbs = 4,
+    /// A robot's eyes: the noise of its stereo images.
+    Vision = 5,
 }
 
 /// One step of SplitMix64, a well-mixed bijection of `u64`.

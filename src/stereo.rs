@@ -105,6 +105,40 @@ impl StereoRig {
     }
 }
 
+/// How a robot judges by eye whether an object is within reach: its stereo rig, the pixel
+/// noise of its images, and how far its arm reaches from the shoulder.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ReachByEye {
+    /// The head's cameras.
+    pub rig: StereoRig,
+    /// Image noise, pixels (sd of each image coordinate).
+    pub noise: f64,
+    /// The shoulder (the arm's first movable joint), root frame, metres.
+    pub shoulder: DVec3,
+    /// The arm's reach from the shoulder, metres.
+    pub reach: f64,
+}
+
+impl ReachByEye {
+    /// Whether the object centred at `point` (root frame) looks within reach: both cameras
+    /// see it and its estimated position is no farther from the shoulder than the arm reaches.
+    pub fn looks_within<R: Rng + ?Sized>(&self, point: DVec3, rng: &mut R) -> bool {
+        self.rig
+            .estimate(point, self.noise, rng)
+            .is_some_and(|seen| seen.distance(self.shoulder) <= self.reach)
+    }
+}
+
+/// The pose of a rig between cameras at `left` and `right` (root frame, the head at rest)
+/// once the head has turned (yaw, then pitch, no roll) to look straight at `at`: x toward
+/// `at`, y level and to the left, z up from the image.
+pub fn looking_at(left: DVec3, right: DVec3, at: DVec3) -> DAffine3 {
+    let centre = (left + right) / 2.0;
+    let x = (at - centre).normalize_or(DVec3::X);
+    let y = DVec3::Z.cross(x).normalize_or(DVec3::Y);
+    DAffine3::from_mat3_translation(glam::DMat3::from_cols(x, y, x.cross(y)), centre)
+}
+
 /// A standard normal sample (Box-Muller).
 fn gaussian<R: Rng + ?Sized>(rng: &mut R) -> f64 {
     let u1: f64 = rng.random::<f64>().max(f64::MIN_POSITIVE);
@@ -177,5 +211,58 @@ mod tests {
         let cup = DVec3::new(0.45, -0.10, 0.90);
         let seen = rig.estimate(cup, 0.0, &mut rng).unwrap();
         assert!((seen - cup).length() < 1e-9, "{seen}");
+    }
+
+    #[test]
+    fn a_head_turned_toward_a_point_sees_it_centred() {
+        let (left, right) = (DVec3::new(0.05, 0.036, 1.2), DVec3::new(0.05, -0.036, 1.2));
+        let table = DVec3::new(0.45, -0.2, 0.9);
+        let rig = StereoRig::reachy(looking_at(left, right, table));
+        let seen = rig.project(table).unwrap();
+        assert!((seen.left + seen.right).abs() < 1e-9, "centred: {seen:?}");
+        let local = rig.pose.inverse().transform_point3(table);
+        assert!(
+            local.y.abs() < 1e-12 && local.z.abs() < 1e-12 && local.x > 0.5,
+            "{local}"
+        );
+        // No roll: the rig's y axis stays level.
+        assert!(rig.pose.matrix3.y_axis.z.abs() < 1e-12);
+        // Straight ahead, the rig is the head at rest.
+        let ahead = looking_at(left, right, DVec3::new(1.0, 0.0, 1.2));
+        assert!((ahead.matrix3 - glam::DMat3::IDENTITY).abs_diff_eq(glam::DMat3::ZERO, 1e-12));
+    }
+
+    #[test]
+    fn reach_by_eye_errs_only_near_the_edge_of_reach() {
+        let (left, right) = (DVec3::new(0.05, 0.036, 1.2), DVec3::new(0.05, -0.036, 1.2));
+        let shoulder = DVec3::new(0.0, -0.19, 1.0);
+        let eye = ReachByEye {
+            rig: StereoRig::reachy(looking_at(left, right, DVec3::new(0.45, -0.2, 0.9))),
+            noise: 1.0,
+            shoulder,
+            reach: 0.6,
+        };
+        let mut rng = stream(5, 0, 0, Role::Robot, 0);
+        let share = |point: DVec3, rng: &mut crate::rng::AgentRng| {
+            (0..1000).filter(|_| eye.looks_within(point, rng)).count() as f64 / 1000.0
+        };
+        let toward = (DVec3::new(0.45, -0.2, 0.9) - shoulder).normalize();
+        assert_eq!(
+            share(shoulder + toward * 0.45, &mut rng),
+            1.0,
+            "well within"
+        );
+        assert_eq!(
+            share(shoulder + toward * 0.75, &mut rng),
+            0.0,
+            "well beyond"
+        );
+        let edge = share(shoulder + toward * 0.6, &mut rng);
+        assert!((0.2..0.8).contains(&edge), "at the edge: {edge}");
+        assert_eq!(
+            share(DVec3::new(-0.5, 0.0, 1.0), &mut rng),
+            0.0,
+            "behind the head"
+        );
     }
 }

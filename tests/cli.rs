@@ -89,7 +89,19 @@ fn unknown_field() {
 fn missing_required_field() {
     let dir = tempfile::tempdir().unwrap();
     let path = variant(dir.path(), "missing.ron", "    iterations: 300,\n", "");
-    assert_rejected(&path, "51:1", "missing field named `iterations`");
+    assert_rejected(&path, "53:1", "missing field named `iterations`");
+}
+
+#[test]
+fn a_camera_link_the_body_lacks() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = variant(
+        dir.path(),
+        "eyes.ron",
+        "(\"left_camera\", \"right_camera\")",
+        "(\"left_eye\", \"right_camera\")",
+    );
+    assert_rejected(&path, "27:18", "no camera link \"left_eye\"");
 }
 
 #[test]

@@ -60,3 +60,48 @@ fn every_gesture_made_records_its_trajectory() {
         "the robot learns to take once alone: {takes} takes"
     );
 }
+
+/// Each robot's `(judged, reachable)` masks in repetition 0 of `setup`.
+fn reach_masks(setup: scenario::Setup) -> Vec<(u64, u64)> {
+    let mut world = new_world(Arc::new(setup), 0);
+    spawn_rep(&mut world, 0);
+    let mut robots = world.query::<(&motorlex::world::RobotId, &motorlex::world::Body)>();
+    let mut masks: Vec<_> = robots
+        .iter(&world)
+        .map(|(id, body)| (id.index, (body.judged, body.reachable)))
+        .collect();
+    masks.sort();
+    masks.into_iter().map(|(_, m)| m).collect()
+}
+
+#[test]
+fn robots_judge_reach_by_eye() {
+    let mut setup = scenario::load(Path::new("scenarios/paper_motor.ron")).unwrap();
+    setup.population.robots = 40;
+    setup.population.caregivers = 1;
+    // At the bundled half-pixel noise every robot sees the table as it is.
+    let truth = (1u64 << setup.objects.len()) - 1;
+    assert!(
+        reach_masks(setup.clone())
+            .iter()
+            .all(|&m| m == (truth, truth))
+    );
+    // A far object near the edge of the arm's reach, and blurred eyes: robots disagree about
+    // it, though not about the near ones, and the arm's truth is the same for all.
+    let eyes = setup.eyes.as_mut().unwrap();
+    eyes.noise = 3.0;
+    let edge = eyes.shoulder
+        + (setup.objects[0].position.as_dvec3() - eyes.shoulder).normalize() * eyes.reach;
+    setup.objects[0].position = edge.as_vec3();
+    let masks = reach_masks(setup);
+    let judged_far = masks.iter().filter(|m| m.0 & 1 != 0).count();
+    assert!(
+        (5..35).contains(&judged_far),
+        "{judged_far} of 40 judge it within reach"
+    );
+    assert!(
+        masks.iter().all(|m| m.0 & !1 == truth & !1),
+        "the near ones are clear"
+    );
+    assert!(masks.windows(2).all(|w| w[0].1 == w[1].1));
+}

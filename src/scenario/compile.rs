@@ -8,7 +8,8 @@ use crate::kinematics::{Body, BodyError, Ik};
 use crate::lexicon::{Dictionary, Gesture, WordKind};
 use crate::motion::{Arm, Scene as MotionScene, Trajectory, plan};
 use crate::rng::name_key;
-use glam::Vec3;
+use crate::stereo::{ReachByEye, StereoRig, looking_at};
+use glam::{DVec3, Vec3};
 use std::path::Path;
 use std::sync::Arc;
 
@@ -33,6 +34,44 @@ fn duplicates<'a>(names: impl Iterator<Item = &'a str>) -> Vec<(usize, &'a str)>
         .filter(|&i| names[..i].contains(&names[i]))
         .map(|i| (i, names[i]))
         .collect()
+}
+
+/// The robot's eyes: its two camera links at the zero pose, turned toward the middle of its
+/// table; the arm's reach is the shoulder-to-tip distance with every joint at zero.
+fn eyes(
+    r: &super::Robot,
+    body: &Body,
+    arm: &Arm,
+    objects: &[super::Object],
+    p: &mut Problems,
+) -> Option<ReachByEye> {
+    let camera = |name: &str| {
+        let link = body.link(name)?;
+        Some(body.forward(&body.chain_to(link), &[]).translation)
+    };
+    let (Some(left), Some(right)) = (camera(&r.cameras.0), camera(&r.cameras.1)) else {
+        p.push((
+            vec![Field("robot"), Field("cameras")],
+            format!(
+                "the body has no camera link \"{}\" or \"{}\"",
+                r.cameras.0, r.cameras.1
+            ),
+        ));
+        return None;
+    };
+    let table = objects
+        .iter()
+        .map(|o| Vec3::from(o.position).as_dvec3())
+        .sum::<DVec3>()
+        / objects.len().max(1) as f64;
+    let shoulder = body.joint_origin(arm.joints[0]);
+    let tip = body.forward(&arm.chain, &[]).translation;
+    Some(ReachByEye {
+        rig: StereoRig::reachy(looking_at(left, right, table)),
+        noise: r.pixel_noise,
+        shoulder,
+        reach: tip.distance(shoulder),
+    })
 }
 
 /// The robot's body and arm, from the URDF the scenario names (relative to the scenario file).
@@ -264,6 +303,15 @@ pub(super) fn compile(s: &Scenario, scenario_path: &Path) -> Result<Setup, Probl
     let r = &s.robot;
     let at = |f| vec![Field("robot"), Field(f)];
     let arm = load_arm(r, scenario_path, &mut p);
+    let eyes = arm
+        .as_ref()
+        .and_then(|(body, arm)| eyes(r, body, arm, &s.objects, &mut p));
+    check(
+        &mut p,
+        r.pixel_noise >= 0.0 && r.pixel_noise.is_finite(),
+        at("pixel_noise"),
+        || format!("pixel_noise is a standard deviation, not {}", r.pixel_noise),
+    );
     check(
         &mut p,
         r.trajectory_steps >= 2,
@@ -512,6 +560,7 @@ pub(super) fn compile(s: &Scenario, scenario_path: &Path) -> Result<Setup, Probl
         gestures,
         targets,
         limb: arm.map(Arc::new),
+        eyes,
         verb_model: s.verb_model.clone(),
         commands,
         caregiver: CaregiverParams {

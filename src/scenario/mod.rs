@@ -231,6 +231,10 @@ pub struct Robot {
     pub gripper: String,
     /// Samples per gesture trajectory (>= 2).
     pub trajectory_steps: u32,
+    /// The head's two camera links (left, right): the robot judges reach from their images.
+    pub cameras: (String, String),
+    /// Pixel noise (sd) of each camera image coordinate.
+    pub pixel_noise: f64,
     /// How gestures move things: `kinematic` (exactly as planned) or `dynamic` (rapier3d).
     pub physics: Physics,
     /// Parameters of `dynamic` physics.
@@ -263,6 +267,8 @@ impl Default for Robot {
             arm_tip: "right_tip".to_owned(),
             gripper: "r_gripper".to_owned(),
             trajectory_steps: 50,
+            cameras: ("left_camera".to_owned(), "right_camera".to_owned()),
+            pixel_noise: 0.5,
             physics: Physics::Kinematic,
             dynamics: Dynamics::default(),
             h: 4.0,

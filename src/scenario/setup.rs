@@ -6,6 +6,7 @@ use crate::kinematics::Body;
 use crate::lexicon::{Dictionary, Gesture, WordId};
 use crate::motion::Arm;
 use crate::motion::Trajectory;
+use crate::stereo::ReachByEye;
 use glam::Vec3;
 use serde::Serialize;
 use std::sync::Arc;
@@ -48,6 +49,9 @@ pub struct Setup {
     /// The robot's body and the arm that gestures and generated trajectories move.
     #[serde(skip)]
     pub limb: Option<Arc<(Body, Arm)>>,
+    /// How the robots judge by eye what is within reach (their head's cameras).
+    #[serde(skip)]
+    pub eyes: Option<ReachByEye>,
     /// The verb model, if the scenario grounds verbs in the arm.
     pub verb_model: Option<VerbModel>,
     /// The test phase's command for every (gesture, object), if there is a test phase.

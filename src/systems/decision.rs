@@ -4,8 +4,8 @@ use crate::lexicon::Gesture;
 use crate::motion::Scene as MotionScene;
 use crate::robot::{Act, Arm, aim, context_of};
 use crate::world::{
-    Affordance, Attempt, History, Intent, Memory, Motivation, Percept, Repertoire, Rules, Sight,
-    Stream, Threading, Workspace,
+    Affordance, Attempt, Body, History, Intent, Memory, Motivation, Percept, Repertoire, Rules,
+    Sight, Stream, Threading, Workspace,
 };
 use bevy_ecs::prelude::*;
 use rand::RngExt;
@@ -82,27 +82,36 @@ pub fn decide(
     });
 }
 
-/// Carries out gestures: a target out of reach defeats a gesture that needs reach; a take
-/// within reach brings the object to the robot. A gesture made records its trajectory. In
+/// Carries out gestures: a target truly out of reach (whatever the robot judged by eye) or
+/// off the table defeats a gesture that needs reach; a take within reach brings the object to
+/// the robot. A gesture made records its trajectory. In
 /// `dynamic` physics the arm plays the trajectory in the robot's rapier scene, and a hold,
 /// take or give whose grasp or carry fails there fails.
 pub fn act(
     rules: Res<Rules>,
     threading: Res<Threading>,
-    mut robots: Query<(&Intent, &Percept, &mut Attempt, Option<&mut Workspace>)>,
+    mut robots: Query<(
+        &Intent,
+        &Percept,
+        &Body,
+        &mut Attempt,
+        Option<&mut Workspace>,
+    )>,
 ) {
     let setup = &rules.setup;
     let objects = setup.objects.len();
     each!(threading, robots, |(
         intent,
         percept,
+        body,
         mut attempt,
         workspace,
     )| {
         *attempt = match intent.act {
             Act::Gesture(gesture, target) => {
-                let mut reached =
-                    !gesture.needs_reach() || percept.within_reach & (1 << target) != 0;
+                // What the arm can do, whatever the robot judged.
+                let within = percept.on_table & body.reachable & (1 << target) != 0;
+                let mut reached = !gesture.needs_reach() || within;
                 let index = gesture as usize * objects + usize::from(target);
                 let planned = setup.gestures.get(index).and_then(Option::as_ref);
                 if let (true, Some(planned), Some(mut workspace)) = (reached, planned, workspace) {

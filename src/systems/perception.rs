@@ -7,7 +7,7 @@ use crate::world::{
 use bevy_ecs::prelude::*;
 
 /// Sees whether the caregiver is present and, when the scene has changed, which objects are
-/// within reach of the body and what they look like.
+/// on the table, which of them the robot judges within reach, and what they look like.
 pub fn perceive(
     threading: Res<Threading>,
     rules: Res<Rules>,
@@ -40,7 +40,7 @@ pub fn perceive(
                 };
                 if in_use.until <= clock.0 {
                     on_table |= 1 << i;
-                    within_reach |= body.reachable & (1 << i);
+                    within_reach |= body.judged & (1 << i);
                 }
                 sight.stride = features.0.len();
                 sight.features.extend_from_slice(&features.0);

@@ -86,9 +86,13 @@ pub struct Need {
 pub struct Drive(pub f32);
 
 /// The robot's body as far as reaching goes: which objects of its table its arm can reach
-/// where they stand (found by inverse kinematics of the scenario's URDF).
+/// where they stand (found by inverse kinematics of the scenario's URDF), and which it
+/// judges by eye to be within reach (its stereo estimate, once at the start).
 #[derive(Component, Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Body {
+    /// Bit i set: the robot judges object i within reach (it sees it, and its estimated
+    /// position is within the arm's reach from the shoulder).
+    pub judged: u64,
     /// Bit i set: object i is within the arm's reach at its place.
     pub reachable: u64,
 }
@@ -114,7 +118,7 @@ pub struct Percept {
     pub caregiver_present: bool,
     /// Bit i set: object i is on the table (not in use by another robot).
     pub on_table: u64,
-    /// Bit i set: object i is on the table and within reach.
+    /// Bit i set: object i is on the table and judged within reach.
     pub within_reach: u64,
     /// The scene revision `within_reach` was computed at.
     pub revision: u64,

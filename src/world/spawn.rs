@@ -136,6 +136,7 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                         Stream(stream(setup.seed, condition.key, rep, Role::Robot, index)),
                         Motivation::default(),
                         Body {
+                            judged: judge_reach(setup, condition.key, rep, index),
                             reachable: setup
                                 .objects
                                 .iter()
@@ -224,6 +225,26 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
             robot
         })
         .collect()
+}
+
+/// Which objects robot `index` of repetition `rep` judges within reach from one look with its
+/// stereo cameras; without eyes, the truth.
+fn judge_reach(setup: &Setup, condition: u64, rep: u32, index: u32) -> u64 {
+    let Some(eyes) = setup.eyes else {
+        return setup
+            .objects
+            .iter()
+            .enumerate()
+            .filter(|(_, o)| o.reachable)
+            .fold(0, |mask, (i, _)| mask | (1 << i));
+    };
+    let mut rng = stream(setup.seed, condition, rep, Role::Vision, index);
+    setup
+        .objects
+        .iter()
+        .enumerate()
+        .filter(|(_, o)| eyes.looks_within(o.position.as_dvec3(), &mut rng))
+        .fold(0, |mask, (i, _)| mask | (1 << i))
 }
 
 #[cfg(test)]
