@@ -9,11 +9,13 @@
 //! - [`lms`]: LMS perceptrons (Eq. 1) for affordances and names.
 //! - [`lstm`]: the sequence-to-sequence LSTM that grounds verbs in joint trajectories.
 //! - [`motivation`]: the simplified motivation module.
+//! - [`expression`]: the antennas' satisfaction and frustration trajectories.
 //! - [`caregiver`]: the virtual caregiver's bandit, presence and labels.
 //! - [`robot`]: the robot's decision and learning rules.
 //! - [`lexicon`]: words, gestures and grounded vocabularies.
 //! - [`kinematics`]: robot bodies from URDF, their chains, forward and inverse kinematics.
 //! - [`motion`]: gestures as minimum-jerk joint trajectories with their end-effector paths.
+//! - [`physics`]: rapier3d scenes where motors play gestures and grasps move objects.
 //! - [`projection`]: principal components and silhouettes of trajectories (Fig. 8).
 //! - [`stats`]: moving averages (Eq. 4), convergence, Welch's t-test.
 //! - [`stereo`]: stereo cameras, disparity and depth estimates.
@@ -36,6 +38,7 @@ pub mod caregiver;
 pub mod cli;
 pub mod error;
 pub mod experiment;
+pub mod expression;
 pub mod kinematics;
 pub mod lexicon;
 pub mod lms;

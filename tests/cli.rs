@@ -89,7 +89,7 @@ fn unknown_field() {
 fn missing_required_field() {
     let dir = tempfile::tempdir().unwrap();
     let path = variant(dir.path(), "missing.ron", "    iterations: 300,\n", "");
-    assert_rejected(&path, "53:1", "missing field named `iterations`");
+    assert_rejected(&path, "54:1", "missing field named `iterations`");
 }
 
 #[test]
@@ -102,6 +102,18 @@ fn a_camera_link_the_body_lacks() {
         "(\"left_eye\", \"right_camera\")",
     );
     assert_rejected(&path, "27:18", "no camera link \"left_eye\"");
+}
+
+#[test]
+fn an_antenna_joint_the_body_lacks() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = variant(
+        dir.path(),
+        "antennas.ron",
+        "(\"l_antenna_joint\", \"r_antenna_joint\")",
+        "(\"l_antenna_joint\", \"r_ear\")",
+    );
+    assert_rejected(&path, "29:19", "no joint \"l_antenna_joint\" or \"r_ear\"");
 }
 
 #[test]

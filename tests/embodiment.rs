@@ -1,6 +1,7 @@
 //! The body in the world: the gestures robots make are trajectories of the scenario's arm.
 
 use glam::DVec3;
+use motorlex::expression::Feeling;
 use motorlex::lexicon::Gesture;
 use motorlex::motion::Scene;
 use motorlex::scenario;
@@ -21,9 +22,22 @@ fn every_gesture_made_records_its_trajectory() {
     spawn_rep(&mut world, 0);
     let mut tick = schedule();
     let mut takes = 0;
+    let expressions = setup.expressions.as_ref().expect("the body has antennas");
+    assert!(expressions.iter().all(|e| e.len() == 50));
     for _ in 0..300 {
         tick.run(&mut world);
         let state = snapshot(&mut world);
+        let feedback = state.robots[0].feedback;
+        let feeling = if feedback.satisfied {
+            Feeling::Satisfied
+        } else {
+            Feeling::Frustrated
+        };
+        assert_eq!(
+            feedback.shown,
+            Some(feeling),
+            "the antennas show the outcome"
+        );
         let attempt = state.robots[0].attempt;
         let Some(index) = attempt.trajectory else {
             continue;

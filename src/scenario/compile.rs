@@ -4,6 +4,7 @@ use super::locate::Step::{self, Field, Index};
 use super::setup::{CaregiverParams, ConditionSetup, ObjectSetup, Setup};
 use super::{Pairing, Presence, Scenario};
 use crate::caregiver::{Phrasebook, PresenceChange, PresenceSchedule};
+use crate::expression::{Feeling, antennas};
 use crate::kinematics::{Body, BodyError, Ik};
 use crate::lexicon::{Dictionary, Gesture, WordKind};
 use crate::motion::{Arm, Scene as MotionScene, Trajectory, plan};
@@ -306,6 +307,27 @@ pub(super) fn compile(s: &Scenario, scenario_path: &Path) -> Result<Setup, Probl
     let eyes = arm
         .as_ref()
         .and_then(|(body, arm)| eyes(r, body, arm, &s.objects, &mut p));
+    let expressions = arm.as_ref().and_then(|(body, _)| {
+        let limits = |name: &str| {
+            let joint = &body.joints[body.joint(name).ok()?];
+            Some((joint.lower, joint.upper))
+        };
+        match (limits(&r.antennas.0), limits(&r.antennas.1)) {
+            (Some(left), Some(right)) => {
+                Some(Feeling::ALL.map(|f| antennas(f, [left, right], r.trajectory_steps as usize)))
+            }
+            _ => {
+                p.push((
+                    at("antennas"),
+                    format!(
+                        "the body has no joint \"{}\" or \"{}\"",
+                        r.antennas.0, r.antennas.1
+                    ),
+                ));
+                None
+            }
+        }
+    });
     check(
         &mut p,
         r.pixel_noise >= 0.0 && r.pixel_noise.is_finite(),
@@ -561,6 +583,7 @@ pub(super) fn compile(s: &Scenario, scenario_path: &Path) -> Result<Setup, Probl
         targets,
         limb: arm.map(Arc::new),
         eyes,
+        expressions,
         verb_model: s.verb_model.clone(),
         commands,
         caregiver: CaregiverParams {

@@ -235,6 +235,8 @@ pub struct Robot {
     pub cameras: (String, String),
     /// Pixel noise (sd) of each camera image coordinate.
     pub pixel_noise: f64,
+    /// The two antenna joints (left, right) that show satisfaction or frustration.
+    pub antennas: (String, String),
     /// How gestures move things: `kinematic` (exactly as planned) or `dynamic` (rapier3d).
     pub physics: Physics,
     /// Parameters of `dynamic` physics.
@@ -269,6 +271,7 @@ impl Default for Robot {
             trajectory_steps: 50,
             cameras: ("left_camera".to_owned(), "right_camera".to_owned()),
             pixel_noise: 0.5,
+            antennas: ("l_antenna_joint".to_owned(), "r_antenna_joint".to_owned()),
             physics: Physics::Kinematic,
             dynamics: Dynamics::default(),
             h: 4.0,

@@ -2,6 +2,8 @@
 
 use super::{Population, Robot, VerbModel};
 use crate::caregiver::{Phrasebook, PresenceSchedule};
+#[cfg(doc)]
+use crate::expression::Feeling;
 use crate::kinematics::Body;
 use crate::lexicon::{Dictionary, Gesture, WordId};
 use crate::motion::Arm;
@@ -49,6 +51,9 @@ pub struct Setup {
     /// The robot's body and the arm that gestures and generated trajectories move.
     #[serde(skip)]
     pub limb: Option<Arc<(Body, Arm)>>,
+    /// The antennas' trajectories, by [`Feeling`] index: (left, right) angles per step.
+    #[serde(skip)]
+    pub expressions: Option<[Vec<[f64; 2]>; 2]>,
     /// How the robots judge by eye what is within reach (their head's cameras).
     #[serde(skip)]
     pub eyes: Option<ReachByEye>,

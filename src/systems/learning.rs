@@ -1,5 +1,6 @@
 //! Outcome and learning stages of the robot, and the metrics record.
 
+use crate::expression::Feeling;
 use crate::lexicon::WordKind;
 use crate::robot::{Act, acquire, credit_name};
 use crate::world::{
@@ -52,6 +53,11 @@ pub fn settle(
             obtained,
             reward,
             satisfied,
+            shown: Some(if satisfied {
+                Feeling::Satisfied
+            } else {
+                Feeling::Frustrated
+            }),
         };
     });
 }

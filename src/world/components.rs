@@ -6,6 +6,7 @@
 
 use crate::bandit::ContextualBandit;
 use crate::caregiver::{CaregiverMemory, PresenceSchedule, Stimulus};
+use crate::expression::Feeling;
 use crate::lexicon::{Gesture, WordId, WordSet};
 use crate::lms::Lms;
 use crate::physics::Lab;
@@ -213,6 +214,9 @@ pub struct Feedback {
     pub reward: f32,
     /// Whether the active need was satisfied (antennas: happy; otherwise frustrated).
     pub satisfied: bool,
+    /// What the antennas showed, its trajectory in the setup's `expressions` (none while
+    /// waiting for the caregiver).
+    pub shown: Option<Feeling>,
 }
 
 /// One iteration of a robot's life, for the metrics.
