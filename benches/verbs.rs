@@ -98,35 +98,59 @@ fn train_1000_robots(bencher: Bencher) {
         });
 }
 
-/// The reference: one 256 x 256 x 256 single-precision product; items are FLOPs.
+/// Side of the reference matrix products.
+const N: usize = 256;
+
+/// One N x N x N single-precision product into `c`.
+fn product(a: &[f32], b: &[f32], c: &mut [f32]) {
+    assert!(a.len() >= N * N && b.len() >= N * N && c.len() >= N * N);
+    // SAFETY: the three buffers hold N x N row-major matrices (asserted), and `c`, borrowed
+    // mutably, aliases neither operand.
+    unsafe {
+        matrixmultiply::sgemm(
+            N,
+            N,
+            N,
+            1.0,
+            a.as_ptr(),
+            N as isize,
+            1,
+            b.as_ptr(),
+            N as isize,
+            1,
+            0.0,
+            c.as_mut_ptr(),
+            N as isize,
+            1,
+        );
+    }
+}
+
+/// The reference for one core: one 256 x 256 x 256 single-precision product; items are
+/// FLOPs.
 #[divan::bench]
 fn peak_matrix_product(bencher: Bencher) {
-    const N: usize = 256;
-    let a = vec![0.5f32; N * N];
-    let b = vec![0.25f32; N * N];
+    let (a, b) = (vec![0.5f32; N * N], vec![0.25f32; N * N]);
     let mut c = vec![0.0f32; N * N];
     bencher
         .counter(ItemsCount::new(2 * N * N * N))
         .bench_local(|| {
-            // SAFETY: the three buffers are N x N, row-major, and `c` aliases neither.
-            unsafe {
-                matrixmultiply::sgemm(
-                    N,
-                    N,
-                    N,
-                    1.0,
-                    a.as_ptr(),
-                    N as isize,
-                    1,
-                    b.as_ptr(),
-                    N as isize,
-                    1,
-                    0.0,
-                    c.as_mut_ptr(),
-                    N as isize,
-                    1,
-                );
-            }
+            product(&a, &b, &mut c);
             divan::black_box(&c);
+        });
+}
+
+/// The reference for every core: 64 such products spread over rayon's threads, as the
+/// 1,000 robots are; items are FLOPs.
+#[divan::bench(sample_count = 30)]
+fn peak_matrix_product_all_cores(bencher: Bencher) {
+    const PRODUCTS: usize = 64;
+    let (a, b) = (vec![0.5f32; N * N], vec![0.25f32; N * N]);
+    let mut out = vec![vec![0.0f32; N * N]; PRODUCTS];
+    bencher
+        .counter(ItemsCount::new(PRODUCTS * 2 * N * N * N))
+        .bench_local(|| {
+            out.par_iter_mut().for_each(|c| product(&a, &b, c));
+            divan::black_box(&out);
         });
 }
