@@ -777,30 +777,37 @@ fn a_test_phase_needs_a_verb_model_and_the_model_sane_sizes() {
 }
 
 #[test]
-fn verb_models_are_identical_across_thread_counts() {
+fn verb_models_are_identical_across_thread_counts_in_both_physics_modes() {
     let dir = tempfile::tempdir().unwrap();
-    let mut summaries = Vec::new();
-    for threads in ["1", "2"] {
-        let out = dir.path().join(threads);
-        let run = motorlex(&[
-            "run",
-            "scenarios/paper_verbs.ron",
-            "--reps",
-            "3",
-            "--threads",
-            threads,
-            "--out",
-            out.to_str().unwrap(),
-        ]);
-        assert_eq!(run.status.code(), Some(0), "{}", text(&run.stderr));
-        summaries.push(std::fs::read(out.join("summary.json")).unwrap());
+    for physics in ["kinematic", "dynamic"] {
+        let mut summaries = Vec::new();
+        for threads in ["1", "2"] {
+            let out = dir.path().join(format!("{physics}{threads}"));
+            let run = motorlex(&[
+                "run",
+                "scenarios/paper_verbs.ron",
+                "--reps",
+                "3",
+                "--threads",
+                threads,
+                "--physics",
+                physics,
+                "--out",
+                out.to_str().unwrap(),
+            ]);
+            assert_eq!(run.status.code(), Some(0), "{}", text(&run.stderr));
+            summaries.push(std::fs::read(out.join("summary.json")).unwrap());
+        }
+        assert_eq!(
+            summaries[0], summaries[1],
+            "{physics}: summary.json differs by thread count"
+        );
+        let summary: serde_json::Value = serde_json::from_slice(&summaries[0]).unwrap();
+        let verbs = &summary["conditions"][0]["verb_model"];
+        assert!(
+            verbs["trained_error_m"].as_f64().unwrap() < 0.02,
+            "{physics}: {verbs}"
+        );
+        assert!(verbs["commands"].as_array().unwrap().len() > 4);
     }
-    assert_eq!(
-        summaries[0], summaries[1],
-        "summary.json differs by thread count"
-    );
-    let summary: serde_json::Value = serde_json::from_slice(&summaries[0]).unwrap();
-    let verbs = &summary["conditions"][0]["verb_model"];
-    assert!(verbs["trained_error_m"].as_f64().unwrap() < 0.02, "{verbs}");
-    assert!(verbs["commands"].as_array().unwrap().len() > 4);
 }

@@ -108,10 +108,27 @@ impl Lab {
         self.world.step();
     }
 
-    /// Plays `angles` (one row per sample) in scene `scene`, each sample held for the
-    /// configured steps, then lets the scene settle; other scenes keep their targets.
+    /// Plays `angles` (one row per sample) in scene `scene`: the arm goes to the first sample
+    /// (unless already there), holds each sample for the configured steps, then the scene settles; other
+    /// scenes keep their targets.
     /// Returns the tip's path as executed, one point per sample (root frame).
     pub fn perform(&mut self, scene: usize, angles: &[Vec<f64>]) -> Vec<[f64; 3]> {
+        /// Joint error (rad) below which the arm counts as at the trajectory's start.
+        const AT_START: f64 = 0.01;
+        // First the arm goes to where the trajectory starts, from wherever it is.
+        if let Some(start) = angles.first() {
+            let away = self
+                .joints(scene)
+                .iter()
+                .zip(start)
+                .any(|(q, s)| (q - s).abs() > AT_START);
+            if away {
+                self.drive(scene, start);
+                for _ in 0..self.dynamics.approach_steps {
+                    self.step();
+                }
+            }
+        }
         let mut path = Vec::with_capacity(angles.len());
         for pose in angles {
             self.drive(scene, pose);

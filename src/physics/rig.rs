@@ -22,7 +22,9 @@ pub struct Dynamics {
     pub steps_per_sample: usize,
     /// rapier's solver iterations (substeps) per time step.
     pub solver_iterations: usize,
-    /// Time steps after the last sample, for dropped objects to come to rest.
+    /// Time steps for the arm to reach a trajectory's start from wherever it is.
+    pub approach_steps: usize,
+    /// Time steps after a trajectory's end, for let-go objects to come to rest.
     pub settle_steps: usize,
     /// Position motors' stiffness, 1/s^2 (acceleration-based: independent of link masses).
     pub stiffness: f64,
@@ -46,6 +48,7 @@ impl Default for Dynamics {
             dt: 0.01,
             steps_per_sample: 4,
             solver_iterations: 1,
+            approach_steps: 20,
             settle_steps: 60,
             stiffness: 10000.0,
             damping: 200.0,

@@ -360,6 +360,7 @@ pub(super) fn compile(s: &Scenario, scenario_path: &Path) -> Result<Setup, Probl
     for (f, v) in [
         ("steps_per_sample", d.steps_per_sample),
         ("solver_iterations", d.solver_iterations),
+        ("approach_steps", d.approach_steps),
     ] {
         check(
             &mut p,
