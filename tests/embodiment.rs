@@ -75,14 +75,14 @@ fn every_gesture_made_records_its_trajectory() {
     );
 }
 
-/// Each robot's `(judged, reachable)` masks in repetition 0 of `setup`.
-fn reach_masks(setup: scenario::Setup) -> Vec<(u64, u64)> {
+/// Each robot's `(judged, reachable, seen)` masks in repetition 0 of `setup`.
+fn reach_masks(setup: scenario::Setup) -> Vec<(u64, u64, u64)> {
     let mut world = new_world(Arc::new(setup), 0);
     spawn_rep(&mut world, 0);
     let mut robots = world.query::<(&motorlex::world::RobotId, &motorlex::world::Body)>();
     let mut masks: Vec<_> = robots
         .iter(&world)
-        .map(|(id, body)| (id.index, (body.judged, body.reachable)))
+        .map(|(id, body)| (id.index, (body.judged, body.reachable, body.seen)))
         .collect();
     masks.sort();
     masks.into_iter().map(|(_, m)| m).collect()
@@ -98,8 +98,14 @@ fn robots_judge_reach_by_eye() {
     assert!(
         reach_masks(setup.clone())
             .iter()
-            .all(|&m| m == (truth, truth))
+            .all(|&m| m == (truth, truth, truth))
     );
+    // An object behind the head is not seen, so not judged within reach either.
+    let mut behind = setup.clone();
+    behind.objects[1].position = glam::Vec3::new(-0.3, -0.2, 0.9);
+    for (judged, _, seen) in reach_masks(behind) {
+        assert_eq!((judged & 2, seen & 2, seen | 2), (0, 0, truth));
+    }
     // A far object near the edge of the arm's reach, and blurred eyes: robots disagree about
     // it, though not about the near ones, and the arm's truth is the same for all.
     let eyes = setup.eyes.as_mut().unwrap();

@@ -11,13 +11,15 @@ use bevy_ecs::prelude::*;
 use rand::RngExt;
 
 /// Finds (or creates) the context row of each robot's situation and chooses greedily among
-/// its words and gestures; a gesture is aimed by the affordance perceptron.
+/// its words and gestures; a gesture is aimed by the affordance perceptron at an object on
+/// the table that the robot sees.
 pub fn decide(
     rules: Res<Rules>,
     threading: Res<Threading>,
     mut robots: Query<(
         &Motivation,
         &Percept,
+        &Body,
         &Sight,
         &Repertoire,
         &Affordance,
@@ -35,6 +37,7 @@ pub fn decide(
     each!(threading, robots, |(
         motivation,
         percept,
+        body,
         sight,
         repertoire,
         affordance,
@@ -68,7 +71,13 @@ pub fn decide(
         let act = match repertoire.0[arm] {
             Arm::Word(word) => Act::Say(word),
             Arm::Gesture(gesture) => {
-                match aim(&affordance.0, need, sight.objects(), percept.on_table, rng) {
+                match aim(
+                    &affordance.0,
+                    need,
+                    sight.objects(),
+                    percept.on_table & body.seen,
+                    rng,
+                ) {
                     Some(target) => Act::Gesture(gesture, target),
                     None => Act::Idle,
                 }

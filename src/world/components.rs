@@ -91,6 +91,9 @@ pub struct Drive(pub f32);
 /// judges by eye to be within reach (its stereo estimate, once at the start).
 #[derive(Component, Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Body {
+    /// Bit i set: both cameras see object i where it stands (an unseen object is never the
+    /// target of a gesture).
+    pub seen: u64,
     /// Bit i set: the robot judges object i within reach (it sees it, and its estimated
     /// position is within the arm's reach from the shoulder).
     pub judged: u64,

@@ -136,6 +136,7 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                         Stream(stream(setup.seed, condition.key, rep, Role::Robot, index)),
                         Motivation::default(),
                         Body {
+                            seen: seen(setup),
                             judged: judge_reach(setup, condition.key, rep, index),
                             reachable: setup
                                 .objects
@@ -229,6 +230,20 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
 
 /// Which objects robot `index` of repetition `rep` judges within reach from one look with its
 /// stereo cameras; without eyes, the truth.
+/// Which objects both of a robot's cameras see; without eyes, all.
+fn seen(setup: &Setup) -> u64 {
+    setup
+        .objects
+        .iter()
+        .enumerate()
+        .filter(|(_, o)| {
+            setup
+                .eyes
+                .is_none_or(|eyes| eyes.rig.project(o.position.as_dvec3()).is_some())
+        })
+        .fold(0, |mask, (i, _)| mask | (1 << i))
+}
+
 fn judge_reach(setup: &Setup, condition: u64, rep: u32, index: u32) -> u64 {
     let Some(eyes) = setup.eyes else {
         return setup
