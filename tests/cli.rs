@@ -117,6 +117,28 @@ fn an_antenna_joint_the_body_lacks() {
 }
 
 #[test]
+fn bad_dynamics() {
+    let dir = tempfile::tempdir().unwrap();
+    for (from, to, at, words) in [
+        ("dt: 0.01,", "dt: -0.01,", "33:17", "dt must be positive"),
+        (
+            "gripper: (-0.6, 0.3)",
+            "gripper: (0.3, 0.3)",
+            "43:22",
+            "two different angles",
+        ),
+    ] {
+        let src = bundled("scenarios/paper_motor.ron");
+        assert_eq!(src.matches(from).count(), 1, "{from}");
+        let path = dir
+            .path()
+            .join(format!("dynamics_{}.ron", at.replace(':', "_")));
+        std::fs::write(&path, src.replace(from, to)).unwrap();
+        assert_rejected(&path, at, words);
+    }
+}
+
+#[test]
 fn object_affording_an_unknown_need() {
     let dir = tempfile::tempdir().unwrap();
     let path = variant(

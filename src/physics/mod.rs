@@ -3,13 +3,14 @@
 //! Two modes, chosen per scenario: [`Physics::Kinematic`] (the arm follows its trajectory
 //! exactly and objects move only when held: no simulation, for populations) and
 //! [`Physics::Dynamic`], where a [`Lab`] holds one rapier world of robot scenes. In a scene the
-//! whole URDF tree is a multibody on a fixed root (the links' URDF masses and inertias), its
-//! joints driven by position motors that track the gesture's joint angles (the servos
-//! compensate gravity). The links do not touch objects: reaching for an object puts the tip
-//! where it stands, and contact there would fling it before the gripper closes. Objects are
-//! rigid bodies resting on a table, and the caregiver's open hand is a small fixed plate.
-//! When the gripper closes with an object near the tip, the object is held (it follows the tip); when the
-//! gripper opens, it is let go and falls, onto the hand where it was given.
+//! arm's chain from the URDF's root to its tip, and the gripper, are a multibody on a fixed
+//! root (with the links' URDF masses and inertias), its joints driven by position motors that
+//! track the gesture's joint angles (the servos compensate gravity). The links do not touch
+//! objects: reaching for an object puts the tip where it stands, and contact there would fling
+//! it before the gripper closes. Objects are rigid cubes resting on a table, over a floor, and
+//! the caregiver's open hand is a small fixed plate. When the gripper closes with an object
+//! near the tip, the object is held (it follows the tip); when the gripper opens, it is let go
+//! and falls, onto the hand where it was given.
 //!
 //! Pure code: no ECS. Units: metres, seconds, radians, kilograms.
 
@@ -109,9 +110,9 @@ impl Lab {
     }
 
     /// Plays `angles` (one row per sample) in scene `scene`: the arm goes to the first sample
-    /// (unless already there), holds each sample for the configured steps, then the scene settles; other
-    /// scenes keep their targets.
-    /// Returns the tip's path as executed, one point per sample (root frame).
+    /// (unless already there), holds each sample for the configured steps, then the scene
+    /// settles; other scenes keep their targets. Returns the tip's path as executed, one
+    /// point per sample (root frame).
     pub fn perform(&mut self, scene: usize, angles: &[Vec<f64>]) -> Vec<[f64; 3]> {
         /// Joint error (rad) below which the arm counts as at the trajectory's start.
         const AT_START: f64 = 0.01;

@@ -1,4 +1,4 @@
-//! One robot scene in a rapier world: the body as a multibody, its table and objects, and the
+//! One robot scene in a rapier world: the arm as a multibody, its table and objects, and the
 //! grasp that attaches an object to the tip.
 
 use crate::kinematics::{Body, JointKind};

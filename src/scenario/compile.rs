@@ -357,6 +357,12 @@ pub(super) fn compile(s: &Scenario, scenario_path: &Path) -> Result<Setup, Probl
             || format!("{f} must be positive, not {v}"),
         );
     }
+    check(
+        &mut p,
+        d.gripper.0 != d.gripper.1 && d.gripper.0.is_finite() && d.gripper.1.is_finite(),
+        vec![Field("robot"), Field("dynamics"), Field("gripper")],
+        || "gripper is (open, closed), two different angles".into(),
+    );
     for (f, v) in [
         ("steps_per_sample", d.steps_per_sample),
         ("solver_iterations", d.solver_iterations),
