@@ -95,8 +95,7 @@ fn describe_body(body: &Body) -> String {
                 "  tip at zero pose: ({:.4}, {:.4}, {:.4}) m\n",
                 tip.x, tip.y, tip.z
             );
-            if let Some(&shoulder) = moving.first() {
-                let reach = (tip - body.joint_origin(shoulder)).length();
+            if let Some((shoulder, reach)) = body.reach(&chain) {
                 out += &format!(
                     "  reach from {}: {reach:.4} m\n",
                     body.joints[shoulder].name

@@ -107,7 +107,7 @@ fn robots_judge_reach_by_eye() {
         assert_eq!((judged & 2, seen & 2, seen | 2), (0, 0, truth));
     }
     // A far object near the edge of the arm's reach, and blurred eyes: robots disagree about
-    // it, though not about the near ones, and the arm's truth is the same for all.
+    // it, though not about the near ones.
     let eyes = setup.eyes.as_mut().unwrap();
     eyes.noise = 3.0;
     let edge = eyes.shoulder
@@ -123,5 +123,4 @@ fn robots_judge_reach_by_eye() {
         masks.iter().all(|m| m.0 & !1 == truth & !1),
         "the near ones are clear"
     );
-    assert!(masks.windows(2).all(|w| w[0].1 == w[1].1));
 }

@@ -265,6 +265,17 @@ impl Body {
         let parent = self.chain_to(self.joints[joint].parent);
         (self.forward(&parent, &[]) * self.joints[joint].origin).translation
     }
+
+    /// The chain's shoulder (its first movable joint) and its reach: the distance from the
+    /// shoulder to the tip with every joint at 0, metres; `None` for a chain that cannot move.
+    pub fn reach(&self, chain: &Chain) -> Option<(usize, f64)> {
+        let shoulder = *chain
+            .joints
+            .iter()
+            .find(|&&j| self.joints[j].kind.moves())?;
+        let tip = self.forward(chain, &[]).translation;
+        Some((shoulder, tip.distance(self.joint_origin(shoulder))))
+    }
 }
 
 /// Inverse kinematics by damped least squares on the tip position, within joint limits.

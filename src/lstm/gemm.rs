@@ -72,7 +72,8 @@ fn avx512(m: usize, k: usize, n: usize, a: View, b: &[f32], add: bool, c: &mut [
     product::<8, 32, true>(m, k, n, a, b, add, c);
 }
 
-/// 16 vector registers of 8 lanes: blocks of 4 rows x 24 columns would spill; 4 x 16 do not.
+/// 16 vector registers of 8 lanes: blocks of 4 rows x 16 columns, 8 accumulators with room
+/// left for the loads.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 fn avx2(m: usize, k: usize, n: usize, a: View, b: &[f32], add: bool, c: &mut [f32]) {

@@ -361,27 +361,10 @@ impl Pass {
                 &mut self.dz,
             );
         }
-        let rows = steps * bn;
-        gemm(
-            h,
-            rows,
-            j,
-            View::transposed(&self.dec_h, h),
-            &self.dec_dy,
-            true,
-            &mut g[lay.out_w..lay.out_b],
-        );
-        add_rows(&mut g[lay.out_b..lay.out_b + j], &self.dec_dy);
-        gemm(
-            zw,
-            rows,
-            h4,
-            View::transposed(&self.dec_z, zw),
-            &self.dec_da,
-            true,
-            &mut g[lay.dec_w..lay.dec_b],
-        );
-        add_rows(&mut g[lay.dec_b..lay.dec_b + h4], &self.dec_da);
+        let (out_w, out_b) = g[lay.out_w..lay.out_b + j].split_at_mut(lay.out_b - lay.out_w);
+        linear_gradients(&self.dec_h, h, &self.dec_dy, j, out_w, out_b);
+        let (dec_w, dec_b) = g[lay.dec_w..lay.dec_b + h4].split_at_mut(lay.dec_b - lay.dec_w);
+        linear_gradients(&self.dec_z, zw, &self.dec_da, h4, dec_w, dec_b);
         for b in 0..bn {
             let from = &self.dz[b * zw + j..(b + 1) * zw];
             self.dh[b * h..(b + 1) * h].copy_from_slice(from);
@@ -437,6 +420,29 @@ impl Pass {
             }
         }
     }
+}
+
+/// Accumulates the gradients of a linear map `y = x w + b` over all its rows: `x` (rows x
+/// `x_cols`) the inputs, `dy` (rows x `y_cols`) the gradient at the outputs.
+fn linear_gradients(
+    x: &[f32],
+    x_cols: usize,
+    dy: &[f32],
+    y_cols: usize,
+    w: &mut [f32],
+    b: &mut [f32],
+) {
+    let rows = dy.len() / y_cols;
+    gemm(
+        x_cols,
+        rows,
+        y_cols,
+        View::transposed(x, x_cols),
+        dy,
+        true,
+        w,
+    );
+    add_rows(b, dy);
 }
 
 /// Adds every row of `rows` (each as wide as `acc`) into `acc`.

@@ -90,11 +90,6 @@ impl Lab {
         }
     }
 
-    /// Robot scenes in the world.
-    pub fn scenes(&self) -> usize {
-        self.rigs.len()
-    }
-
     /// Sets scene `scene`'s motor targets to `pose` (the arm's movable joints in order, then
     /// the gripper, as in a [`Trajectory`](crate::motion::Trajectory) row).
     pub fn drive(&mut self, scene: usize, pose: &[f64]) {

@@ -65,13 +65,12 @@ fn eyes(
         .map(|o| Vec3::from(o.position).as_dvec3())
         .sum::<DVec3>()
         / objects.len().max(1) as f64;
-    let shoulder = body.joint_origin(arm.joints[0]);
-    let tip = body.forward(&arm.chain, &[]).translation;
+    let (shoulder, reach) = body.reach(&arm.chain)?;
     Some(ReachByEye {
         rig: StereoRig::reachy(looking_at(left, right, table)),
         noise: r.pixel_noise,
-        shoulder,
-        reach: tip.distance(shoulder),
+        shoulder: body.joint_origin(shoulder),
+        reach,
     })
 }
 

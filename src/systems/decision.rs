@@ -93,9 +93,9 @@ pub fn decide(
 
 /// Carries out gestures: a target truly out of reach (whatever the robot judged by eye) or
 /// off the table defeats a gesture that needs reach; a take within reach brings the object to
-/// the robot. A gesture made records its trajectory. In
-/// `dynamic` physics the arm plays the trajectory in the robot's rapier scene, and a hold,
-/// take or give whose grasp or carry fails there fails.
+/// the robot. A gesture made records its trajectory. In `dynamic` physics the arm plays the
+/// trajectory in the robot's rapier scene, and a hold, take or give whose grasp or carry
+/// fails there fails.
 pub fn act(
     rules: Res<Rules>,
     threading: Res<Threading>,

@@ -109,8 +109,8 @@ pub fn issue_commands(
 
 /// Each robot runs its model on its commands (one batch) and executes the generated angles
 /// through its arm (in dynamic physics, played by its motors in its rapier scene); a command
-/// naming a gesture is compared, step by step, with the path of
-/// that gesture as the arm plans it (the demonstrated one, for a trained command).
+/// naming a gesture is compared, step by step, with the path of that gesture as the arm
+/// plans it (the demonstrated one, for a trained command).
 pub fn execute_commands(
     rules: Res<Rules>,
     threading: Res<Threading>,

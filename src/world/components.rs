@@ -1,8 +1,8 @@
 //! Components of robots, their needs, objects and caregivers, and the world's resources.
 //!
-//! Every component but [`Workspace`] is serde-serializable: a world's whole state can be written
-//! out. A robot's rapier scene is rebuilt from the setup and tidied after every gesture, so
-//! between gestures it holds nothing the snapshot lacks.
+//! Every component but [`Workspace`] is serde-serializable: a world's whole state can be
+//! written out. A robot's rapier scene is built from the setup and its objects are put back
+//! after every gesture; what a snapshot lacks of it is the arm's last pose and motion.
 
 use crate::bandit::ContextualBandit;
 use crate::caregiver::{CaregiverMemory, PresenceSchedule, Stimulus};

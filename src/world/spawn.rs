@@ -10,7 +10,7 @@ use crate::motion::Scene as MotionScene;
 use crate::physics::{Lab, Physics};
 use crate::rng::{Role, stream};
 use crate::robot::{Act, Arm, Arms};
-use crate::scenario::{MemoryScope, Setup, Table};
+use crate::scenario::{MemoryScope, ObjectSetup, Setup, Table};
 use crate::verbs::VerbLearner;
 use bevy_ecs::prelude::*;
 use glam::DVec3;
@@ -126,6 +126,13 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
     let words = setup.dictionary.len();
     // Proto-words and nouns are interned first, so the naming outputs are word ids 0..utterable.
     let utterable = setup.proto_words.len() + setup.objects.len();
+    // What the body can reach and what the cameras see are the same for every robot.
+    let reachable = objects_where(setup, |o| o.reachable);
+    let seen = objects_where(setup, |o| {
+        setup
+            .eyes
+            .is_none_or(|eyes| eyes.rig.project(o.position.as_dvec3()).is_some())
+    });
     (0..setup.population.robots)
         .map(|index| {
             let objects = shared.clone().unwrap_or_else(|| table(world, Some(index)));
@@ -136,14 +143,9 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                         Stream(stream(setup.seed, condition.key, rep, Role::Robot, index)),
                         Motivation::default(),
                         Body {
-                            seen: seen(setup),
-                            judged: judge_reach(setup, condition.key, rep, index),
-                            reachable: setup
-                                .objects
-                                .iter()
-                                .enumerate()
-                                .filter(|(_, o)| o.reachable)
-                                .fold(0, |mask, (i, _)| mask | (1 << i)),
+                            seen,
+                            judged: judge_reach(setup, reachable, condition.key, rep, index),
+                            reachable,
                         },
                         Surroundings(objects.into_iter().collect()),
                         CaredBy(
@@ -228,38 +230,26 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
         .collect()
 }
 
-/// Which objects robot `index` of repetition `rep` judges within reach from one look with its
-/// stereo cameras; without eyes, the truth.
-/// Which objects both of a robot's cameras see; without eyes, all.
-fn seen(setup: &Setup) -> u64 {
+/// The objects for which `keep` holds, as a mask (bit i: object i).
+fn objects_where(setup: &Setup, mut keep: impl FnMut(&ObjectSetup) -> bool) -> u64 {
     setup
         .objects
         .iter()
         .enumerate()
-        .filter(|(_, o)| {
-            setup
-                .eyes
-                .is_none_or(|eyes| eyes.rig.project(o.position.as_dvec3()).is_some())
-        })
+        .filter(|(_, o)| keep(o))
         .fold(0, |mask, (i, _)| mask | (1 << i))
 }
 
-fn judge_reach(setup: &Setup, condition: u64, rep: u32, index: u32) -> u64 {
+/// Which objects robot `index` of repetition `rep` judges within reach from one look with its
+/// stereo cameras; without eyes, the arm's truth `reachable`.
+fn judge_reach(setup: &Setup, reachable: u64, condition: u64, rep: u32, index: u32) -> u64 {
     let Some(eyes) = setup.eyes else {
-        return setup
-            .objects
-            .iter()
-            .enumerate()
-            .filter(|(_, o)| o.reachable)
-            .fold(0, |mask, (i, _)| mask | (1 << i));
+        return reachable;
     };
     let mut rng = stream(setup.seed, condition, rep, Role::Vision, index);
-    setup
-        .objects
-        .iter()
-        .enumerate()
-        .filter(|(_, o)| eyes.looks_within(o.position.as_dvec3(), &mut rng))
-        .fold(0, |mask, (i, _)| mask | (1 << i))
+    objects_where(setup, |o| {
+        eyes.looks_within(o.position.as_dvec3(), &mut rng)
+    })
 }
 
 #[cfg(test)]
