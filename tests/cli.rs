@@ -89,7 +89,7 @@ fn unknown_field() {
 fn missing_required_field() {
     let dir = tempfile::tempdir().unwrap();
     let path = variant(dir.path(), "missing.ron", "    iterations: 300,\n", "");
-    assert_rejected(&path, "54:1", "missing field named `iterations`");
+    assert_rejected(&path, "55:1", "missing field named `iterations`");
 }
 
 #[test]

@@ -284,3 +284,47 @@ fn an_object_beyond_the_arm_cannot_be_taken() {
         assert_ne!(robot.attempt.taken, Some(0), "nor ever taken");
     }
 }
+
+/// Two robots per caregiver who babble three proto-words and are never told names, with
+/// the caregiver's memory shared or per robot; the mean curve's convergence iteration.
+fn babble_convergence(memory: &str) -> f64 {
+    let line = format!(
+        "population: Population(robots: 2, caregivers: 1, memory: {memory}, table: PerRobot),"
+    );
+    let src = std::fs::read_to_string("scenarios/paper_control.ron")
+        .unwrap()
+        .replace("population: Population(robots: 1, caregivers: 1),", &line)
+        .replace(
+            r#""daba", "paba", "bada", "bama", "babe", "waba", "wama""#,
+            "",
+        )
+        .replace(
+            "understands_names: true,",
+            "understands_names: true, names_objects: false,",
+        );
+    let mut setup =
+        scenario::parse(Path::new("scenarios/babble.ron"), &src).expect("valid scenario");
+    setup.reps = 150;
+    assert_eq!(setup.proto_words.len(), 3);
+    let setup = Arc::new(setup);
+    let results = experiment::run(&setup, setup.reps, 2, &|_| ()).unwrap();
+    let report = summarize(&setup, setup.reps, &results);
+    let condition = &report.summary.conditions[0];
+    assert_eq!(condition.vocabulary.total.mean, 0.0, "no names were heard");
+    condition.convergence[0].iteration.expect("converges")
+}
+
+#[test]
+fn a_shared_caregiver_memory_is_a_convention_that_speeds_two_babbling_robots() {
+    // Both robots' words for different needs collide in one shared memory (three words,
+    // three needs), so each robot's successes teach the caregiver meanings that fail the
+    // other. Yet the robots' bandits follow the caregiver's meanings faster than two
+    // separate memories each settle with one robot: in this model the shared caregiver
+    // works as a convention, and interference does not slow convergence.
+    let shared = babble_convergence("Shared");
+    let separate = babble_convergence("PerRobot");
+    assert!(
+        shared + 10.0 < separate,
+        "shared memory converges at {shared}, separate ones at {separate}"
+    );
+}

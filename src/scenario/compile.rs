@@ -596,6 +596,7 @@ pub(super) fn compile(s: &Scenario, scenario_path: &Path) -> Result<Setup, Probl
             h: c.h,
             gesture_prior: c.gesture_prior,
             understands_names: c.understands_names,
+            names_objects: c.names_objects,
             phrases,
         },
         conditions,

@@ -297,6 +297,8 @@ pub struct Caregiver {
     pub gesture_prior: f32,
     /// Whether the caregiver hands over an object when it hears its real name.
     pub understands_names: bool,
+    /// Whether, after a success, the caregiver says the name of the object it handed over.
+    pub names_objects: bool,
     /// The label for a gesture; `{verb}` and `{object}` are replaced by the gesture's verb
     /// and the object's name, and the phrase is split into words at spaces.
     pub label: String,
@@ -308,6 +310,7 @@ impl Default for Caregiver {
             h: 4.0,
             gesture_prior: 1.0,
             understands_names: true,
+            names_objects: true,
             label: "you {verb} the {object}".to_owned(),
         }
     }

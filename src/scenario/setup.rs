@@ -91,6 +91,8 @@ pub struct CaregiverParams {
     pub gesture_prior: f32,
     /// Whether real names are understood.
     pub understands_names: bool,
+    /// Whether a success is followed by the given object's name.
+    pub names_objects: bool,
     /// Labels of every (gesture, object).
     pub phrases: Phrasebook,
 }

@@ -103,14 +103,14 @@ pub fn respond(
 }
 
 /// Each caregiver reads its robots' antennas: its bandit learns from the robot's reward, and
-/// after a success it names the object it gave.
+/// after a success it names the object it gave (if it `names_objects`).
 pub fn observe(
     rules: Res<Rules>,
     threading: Res<Threading>,
     mut caregivers: Query<(&Presence, &Wards, &mut Mind)>,
     robots: Query<(&RobotId, &Feedback, &mut Exchange)>,
 ) {
-    let h = rules.setup.caregiver.h;
+    let (h, names) = (rules.setup.caregiver.h, rules.setup.caregiver.names_objects);
     each!(threading, caregivers, |(presence, wards, mut mind)| {
         if !presence.present {
             return;
@@ -127,7 +127,7 @@ pub fn observe(
                     mind.learn(stimulus, object, feedback.reward, h);
                 }
             }
-            if feedback.satisfied && exchange.given.is_some() {
+            if names && feedback.satisfied && exchange.given.is_some() {
                 exchange.name_heard = exchange.given;
             }
         }
