@@ -136,9 +136,10 @@ fn describe(setup: &Setup) -> String {
         setup
             .objects
             .iter()
-            .map(|o| {
+            .zip(&setup.places)
+            .map(|(o, place)| {
                 let name = setup.dictionary.text(o.name);
-                if o.reachable {
+                if place.reachable {
                     name.to_owned()
                 } else {
                     format!("{name} (out of reach)")

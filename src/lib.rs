@@ -16,6 +16,7 @@
 //! - [`kinematics`]: robot bodies from URDF, their chains, forward and inverse kinematics.
 //! - [`motion`]: gestures as minimum-jerk joint trajectories with their end-effector paths.
 //! - [`physics`]: rapier3d scenes where motors play gestures and grasps move objects.
+//! - [`placement`]: the table, the places objects stand at, where a let-go object rests.
 //! - [`projection`]: principal components and silhouettes of trajectories (Fig. 8).
 //! - [`stats`]: moving averages (Eq. 4), convergence, Welch's t-test.
 //! - [`stereo`]: stereo cameras, disparity and depth estimates.
@@ -46,6 +47,7 @@ pub mod lstm;
 pub mod motion;
 pub mod motivation;
 pub mod physics;
+pub mod placement;
 pub mod projection;
 pub mod report;
 pub mod rng;

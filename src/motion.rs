@@ -66,7 +66,9 @@ impl Arm {
 /// Where a gesture goes besides its target object.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Scene {
-    /// Where a taken object is brought, near the body (root frame, metres).
+    /// How far in front of the body (x) and how high (z) a take brings an object, which comes
+    /// straight back in its own lane (its y); above the table, which reaches under it (root
+    /// frame, metres).
     pub body_point: DVec3,
     /// The caregiver's hand, where a given object goes (root frame, metres).
     pub caregiver_hand: DVec3,
@@ -76,11 +78,18 @@ pub struct Scene {
     pub gripper: (f64, f64),
 }
 
+impl Scene {
+    /// Where a take brings an object from `from`: back toward the body in its lane.
+    pub fn brought(&self, from: DVec3) -> DVec3 {
+        DVec3::new(self.body_point.x, from.y, self.body_point.z)
+    }
+}
+
 impl Default for Scene {
     fn default() -> Self {
         Self {
-            body_point: DVec3::new(0.25, -0.15, 0.85),
-            caregiver_hand: DVec3::new(0.45, 0.0, 1.05),
+            body_point: DVec3::new(0.30, -0.15, 0.95),
+            caregiver_hand: DVec3::new(0.55, -0.10, 1.05),
             point_short: 0.10,
             gripper: (-0.6, 0.3),
         }
@@ -155,7 +164,7 @@ pub fn plan(
             let grasp = reach(object, &rest, open)?;
             let mut held = grasp.clone();
             held[dof - 1] = closed;
-            let carried = reach(scene.body_point, &held, closed)?;
+            let carried = reach(scene.brought(object), &held, closed)?;
             let mut keys = vec![rest.clone(), grasp, held, carried.clone()];
             if gesture == Gesture::Give {
                 let handed = reach(scene.caregiver_hand, &carried, closed)?;
@@ -277,7 +286,7 @@ mod tests {
             "a take reaches the cup"
         );
         assert!(
-            (at(take.path[49]) - scene.body_point).length() < 5e-3,
+            (at(take.path[49]) - scene.brought(CUP)).length() < 5e-3,
             "and brings it to the body"
         );
         assert!(take.angles[49][7] > 0.0, "with the gripper closed");

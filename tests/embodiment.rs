@@ -12,11 +12,20 @@ use std::sync::Arc;
 #[test]
 fn every_gesture_made_records_its_trajectory() {
     let setup = Arc::new(scenario::load(Path::new("scenarios/paper_motor.ron")).unwrap());
+    let places = setup.places.len();
+    // The homes, where a lone give leaves an object, and one lane in front of the body for
+    // each of those, where takes put objects down.
     let objects = setup.objects.len();
-    assert_eq!(setup.gestures.len(), 4 * objects);
+    assert_eq!(places, 2 * (objects + 1));
+    assert!(
+        setup.places[..=objects]
+            .iter()
+            .all(|p| usize::from(p.taken_to) > objects)
+    );
+    assert_eq!(setup.gestures.len(), 4 * places);
     assert!(
         setup.gestures.iter().all(Option::is_some),
-        "every object is within reach"
+        "every place is within reach"
     );
     let mut world = new_world(setup.clone(), 0);
     spawn_rep(&mut world, 0);
@@ -47,12 +56,10 @@ fn every_gesture_made_records_its_trajectory() {
             (trajectory.angles.len(), trajectory.angles[0].len()),
             (50, 8)
         );
-        if let Some(object) = attempt.taken {
-            assert_eq!(
-                usize::from(index),
-                Gesture::Take as usize * objects + usize::from(object)
-            );
-            let at = setup.objects[usize::from(object)].position.as_dvec3();
+        if attempt.taken.is_some() {
+            let (gesture, place) = (usize::from(index) / places, usize::from(index) % places);
+            assert_eq!(gesture, Gesture::Take as usize);
+            let at = setup.places[place].position.as_dvec3();
             let path: Vec<DVec3> = trajectory
                 .path
                 .iter()
@@ -63,7 +70,7 @@ fn every_gesture_made_records_its_trajectory() {
                 "the take reaches the object"
             );
             assert!(
-                (path[49] - Scene::default().body_point).length() < 5e-3,
+                (path[49] - Scene::default().brought(at)).length() < 5e-3,
                 "and brings it to the body"
             );
             takes += 1;
@@ -88,6 +95,22 @@ fn reach_masks(setup: scenario::Setup) -> Vec<(u64, u64, u64)> {
     masks.into_iter().map(|(_, m)| m).collect()
 }
 
+/// `paper_motor` with 40 robots and one caregiver, object `object`'s home moved to `at`.
+fn forty_robots(object: &str, at: glam::Vec3) -> scenario::Setup {
+    let src = std::fs::read_to_string("scenarios/paper_motor.ron").unwrap();
+    let line = src
+        .lines()
+        .find(|l| l.contains(&format!("name: \"{object}\"")))
+        .unwrap();
+    let home = &line[line.find("position: (").unwrap()..];
+    let moved = format!("position: ({:.4}, {:.4}, {:.4}))", at.x, at.y, at.z);
+    let src = src.replace(line, &line.replace(home, &format!("{moved},")));
+    let mut setup = scenario::parse(Path::new("scenarios/forty.ron"), &src).unwrap();
+    setup.population.robots = 40;
+    setup.population.caregivers = 1;
+    setup
+}
+
 #[test]
 fn robots_judge_reach_by_eye() {
     let mut setup = scenario::load(Path::new("scenarios/paper_motor.ron")).unwrap();
@@ -101,18 +124,17 @@ fn robots_judge_reach_by_eye() {
             .all(|&m| m == (truth, truth, truth))
     );
     // An object behind the head is not seen, so not judged within reach either.
-    let mut behind = setup.clone();
-    behind.objects[1].position = glam::Vec3::new(-0.3, -0.2, 0.9);
+    let behind = forty_robots("milk", glam::Vec3::new(-0.3, -0.2, 0.9));
     for (judged, _, seen) in reach_masks(behind) {
         assert_eq!((judged & 2, seen & 2, seen | 2), (0, 0, truth));
     }
     // A far object near the edge of the arm's reach, and blurred eyes: robots disagree about
     // it, though not about the near ones.
-    let eyes = setup.eyes.as_mut().unwrap();
-    eyes.noise = 3.0;
+    let eyes = setup.eyes.unwrap();
     let edge = eyes.shoulder
         + (setup.objects[0].position.as_dvec3() - eyes.shoulder).normalize() * eyes.reach;
-    setup.objects[0].position = edge.as_vec3();
+    let mut setup = forty_robots("cup", edge.as_vec3());
+    setup.eyes.as_mut().unwrap().noise = 3.0;
     let masks = reach_masks(setup);
     let judged_far = masks.iter().filter(|m| m.0 & 1 != 0).count();
     assert!(

@@ -266,8 +266,14 @@ fn an_object_beyond_the_arm_cannot_be_taken() {
         );
     let setup =
         Arc::new(scenario::parse(Path::new("scenarios/far.ron"), &src).expect("valid scenario"));
-    assert!(!setup.objects[0].reachable && setup.objects[1..].iter().all(|o| o.reachable));
-    assert!(far.objects.iter().all(|o| o.reachable));
+    let homes = |s: &Setup| -> Vec<bool> {
+        s.places[..s.objects.len()]
+            .iter()
+            .map(|p| p.reachable)
+            .collect()
+    };
+    assert_eq!(homes(&setup), [false, true, true, true, true, true]);
+    assert!(homes(&far).iter().all(|&r| r));
     let mut world = new_world(setup, 0);
     spawn_rep(&mut world, 0);
     let mut tick = schedule();
@@ -298,10 +304,7 @@ fn babble_convergence(memory: &str) -> f64 {
             r#""daba", "paba", "bada", "bama", "babe", "waba", "wama""#,
             "",
         )
-        .replace(
-            "understands_names: true,",
-            "understands_names: true, names_objects: false,",
-        );
+        .replace("names_objects: true,", "names_objects: false,");
     let mut setup =
         scenario::parse(Path::new("scenarios/babble.ron"), &src).expect("valid scenario");
     setup.reps = 150;

@@ -7,10 +7,12 @@
 //! root (with the links' URDF masses and inertias), its joints driven by position motors that
 //! track the gesture's joint angles (the servos compensate gravity). The links do not touch
 //! objects: reaching for an object puts the tip where it stands, and contact there would fling
-//! it before the gripper closes. Objects are rigid cubes resting on a table, over a floor, and
-//! the caregiver's open hand is a small fixed plate. When the gripper closes with an object
+//! it before the gripper closes. Objects are rigid cubes resting on a table (which reaches
+//! toward the body, under where a take brings them), over a floor, and the caregiver's open
+//! hand is a small fixed plate while it holds it out. When the gripper closes with an object
 //! near the tip, the object is held (it follows the tip); when the gripper opens, it is let go
-//! and falls, onto the hand where it was given.
+//! and falls: onto the hand where it was given, onto the table in front of the body where it
+//! was taken.
 //!
 //! Pure code: no ECS. Units: metres, seconds, radians, kilograms.
 
@@ -141,8 +143,9 @@ impl Lab {
 
     /// Carries out `gesture` at object `target` in scene `scene` by playing `planned`, and
     /// says whether it did what the gesture does: a point always does; hold ends with the
-    /// object in the hand, take with it held near `scene_points.body_point`, give with it let
-    /// go within reach of `scene_points.caregiver_hand`. The table is tidied afterwards.
+    /// object in the hand, take with it held where `scene_points` brings it, give with it let
+    /// go within reach of `scene_points.caregiver_hand`. Then the hand lets go of what it
+    /// holds, where it is, and the scene settles: objects stay where they come to rest.
     pub fn carry_out(
         &mut self,
         scene: usize,
@@ -153,17 +156,39 @@ impl Lab {
     ) -> bool {
         /// How near its destination a carried object must end, metres.
         const NEAR: f64 = 0.1;
+        let brought = scene_points.brought(self.object(scene, target));
         self.perform(scene, &planned.angles);
         let held = self.held(scene) == Some(target);
         let at = self.object(scene, target);
         let done = match gesture {
             Gesture::Point => true,
             Gesture::Hold => held,
-            Gesture::Take => held && at.distance(scene_points.body_point) < NEAR,
+            Gesture::Take => held && at.distance(brought) < NEAR,
             Gesture::Give => !held && at.distance(scene_points.caregiver_hand) < NEAR,
         };
-        self.tidy(scene);
+        self.let_go(scene);
         done
+    }
+
+    /// Scene `scene`'s gripper opens where the arm is, and the scene settles.
+    pub fn let_go(&mut self, scene: usize) {
+        if self.held(scene).is_none() {
+            return;
+        }
+        let mut pose = self.joints(scene);
+        if let Some(gripper) = pose.last_mut() {
+            *gripper = self.dynamics.gripper.0;
+        }
+        self.drive(scene, &pose);
+        for _ in 0..self.dynamics.settle_steps {
+            self.step();
+        }
+    }
+
+    /// Whether the caregiver holds out its hand in scene `scene` (a given object lands on it;
+    /// without it, one let go there falls).
+    pub fn hold_out_hand(&mut self, scene: usize, out: bool) {
+        self.rigs[scene].hold_out_hand(&mut self.world, out);
     }
 
     /// The tip's position in scene `scene`, in that robot's root frame.

@@ -3,6 +3,7 @@
 
 use crate::kinematics::{Body, JointKind};
 use crate::motion::{Arm, Scene};
+use crate::placement::Table;
 use glam::{DAffine3, DVec3, Quat, Vec3};
 use rapier3d::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -91,6 +92,8 @@ pub(super) struct Rig {
     objects: Vec<RigidBodyHandle>,
     /// Where each object stands on the table (world frame).
     places: Vec<Vec3>,
+    /// The caregiver's open hand.
+    palm: ColliderHandle,
     /// The commanded gripper position, and whether it was closed at the last grasp check.
     gripper: (f64, bool),
     held: Option<Held>,
@@ -197,8 +200,12 @@ impl Rig {
                 body
             })
             .collect();
-        if let Some(table) = table(objects, h, origin) {
-            world.colliders.insert(table);
+        if let Some(table) = Table::new(
+            objects,
+            &[scene.body_point, scene.caregiver_hand],
+            dynamics.object_half_size,
+        ) {
+            world.colliders.insert(slab(&table, origin));
         }
         // The floor under the robot's root, and the caregiver's hand: a plate under where a
         // given object is let go.
@@ -209,7 +216,7 @@ impl Rig {
                 .collision_groups(InteractionGroups::new(TABLE, OBJECTS, Default::default())),
         );
         let palm = origin + scene.caregiver_hand.as_vec3() - Vec3::new(0.0, 0.0, 2.0 * h + 0.01);
-        world.colliders.insert(
+        let palm = world.colliders.insert(
             ColliderBuilder::cuboid(0.05, 0.05, 0.005)
                 .translation(palm)
                 .friction(0.8)
@@ -227,6 +234,7 @@ impl Rig {
             tip,
             objects: cubes,
             places: objects.iter().map(|&p| origin + p.as_vec3()).collect(),
+            palm,
             gripper: (open, false),
             held: None,
         }
@@ -253,8 +261,8 @@ impl Rig {
         }
     }
 
-    /// Grasps when the gripper has just closed near an object, releases when it opens, and
-    /// carries a held object with the tip.
+    /// Grasps when the gripper has just closed near an object (centring it on the tip),
+    /// releases when it opens, and carries a held object with the tip.
     pub(super) fn hold(&mut self, world: &mut PhysicsWorld, dynamics: &Dynamics) {
         let closed = dynamics.closed(self.gripper.0);
         let just_closed = closed && !self.gripper.1;
@@ -271,7 +279,9 @@ impl Rig {
                     .min_by(|a, b| a.1.total_cmp(&b.1));
                 if let Some((object, _)) = near {
                     let handle = self.objects[object];
-                    let grip = tip.inverse() * *world.bodies[handle].position();
+                    // Closing fingers centre the object between them; it keeps its turn.
+                    let mut grip = tip.inverse() * *world.bodies[handle].position();
+                    grip.translation = Vec3::ZERO;
                     set_held(world, handle, true);
                     self.held = Some(Held { object, grip });
                 }
@@ -310,6 +320,13 @@ impl Rig {
             body.set_position(Pose::from_translation(place), true);
             body.set_linvel(Vec3::ZERO, true);
             body.set_angvel(Vec3::ZERO, true);
+        }
+    }
+
+    /// Whether the caregiver's hand is held out (its plate takes part in contacts).
+    pub(super) fn hold_out_hand(&self, world: &mut PhysicsWorld, out: bool) {
+        if let Some(palm) = world.colliders.get_mut(self.palm) {
+            palm.set_enabled(out);
         }
     }
 
@@ -353,26 +370,13 @@ fn set_held(world: &mut PhysicsWorld, handle: RigidBodyHandle, held: bool) {
     }
 }
 
-/// A fixed slab under every object (`at`, root frame; the root at `origin`), its top where
-/// the lowest object's bottom face is, 10 cm beyond them all around; none without objects.
-fn table(at: &[DVec3], half_size: f32, origin: Vec3) -> Option<ColliderBuilder> {
-    let at: Vec<Vec3> = at.iter().map(|p| p.as_vec3()).collect();
-    let first = *at.first()?;
-    let (lo, hi) = at
-        .iter()
-        .fold((first, first), |(lo, hi), &p| (lo.min(p), hi.max(p)));
-    let margin = Vec3::new(0.1 + half_size, 0.1 + half_size, 0.0);
-    let (lo, hi) = (lo - margin, hi + margin);
+/// The fixed slab of `table` (root frame; the root at `origin`), 1 cm thick.
+fn slab(table: &Table, origin: Vec3) -> ColliderBuilder {
     let thickness = 0.01;
-    let centre = Vec3::new(
-        (lo.x + hi.x) / 2.0,
-        (lo.y + hi.y) / 2.0,
-        lo.z - half_size - thickness,
-    );
-    Some(
-        ColliderBuilder::cuboid((hi.x - lo.x) / 2.0, (hi.y - lo.y) / 2.0, thickness)
-            .translation(origin + centre)
-            .friction(0.8)
-            .collision_groups(InteractionGroups::new(TABLE, OBJECTS, Default::default())),
-    )
+    let (lo, hi) = (table.lo.as_vec2(), table.hi.as_vec2());
+    let centre = ((lo + hi) / 2.0).extend(table.top as f32 - thickness);
+    ColliderBuilder::cuboid((hi.x - lo.x) / 2.0, (hi.y - lo.y) / 2.0, thickness)
+        .translation(origin + centre)
+        .friction(0.8)
+        .collision_groups(InteractionGroups::new(TABLE, OBJECTS, Default::default()))
 }

@@ -2,6 +2,7 @@ use super::*;
 use crate::kinematics::Body;
 use crate::lexicon::Gesture;
 use crate::motion::{Arm, Scene, plan};
+use crate::placement::{Table, rest};
 
 fn reachy() -> (Body, Arm) {
     let text = include_str!("../../assets/reachy_arm.urdf");
@@ -66,7 +67,9 @@ fn a_taken_object_ends_near_the_body() {
     let mut lab = lab(&body, &arm, 1);
     lab.perform(0, &gesture(&body, &arm, Gesture::Take));
     assert_eq!(lab.held(0), Some(0), "the gripper still holds it");
-    let off = lab.object(0, 0).distance(Scene::default().body_point);
+    let off = lab
+        .object(0, 0)
+        .distance(Scene::default().brought(OBJECTS[0]));
     assert!(off < 0.06, "taken object {off} m from the body point");
     assert!(
         lab.object(0, 1).distance(OBJECTS[1]) < 0.01,
@@ -85,20 +88,41 @@ fn a_given_object_ends_in_the_caregivers_hand() {
 }
 
 #[test]
-fn a_dropped_object_falls_to_the_floor() {
+fn a_taken_object_let_go_falls_onto_the_table_in_front_of_the_body() {
     let (body, arm) = reachy();
     let mut lab = lab(&body, &arm, 1);
-    let mut take = gesture(&body, &arm, Gesture::Take);
+    let take = gesture(&body, &arm, Gesture::Take);
     lab.perform(0, &take);
     assert_eq!(lab.held(0), Some(0));
-    // Open the gripper at the body point, beside the table.
-    let last = take.len() - 1;
-    take[last][7] = Dynamics::default().gripper.0;
-    lab.perform(0, &take[last..]);
+    lab.let_go(0);
     assert_eq!(lab.held(0), None);
-    let z = lab.object(0, 0).z;
-    let floor = Dynamics::default().object_half_size;
-    assert!((z - floor).abs() < 0.01, "fell to {z}");
+    let scene = Scene::default();
+    let half = Dynamics::default().object_half_size;
+    let table = Table::new(&OBJECTS, &[scene.body_point, scene.caregiver_hand], half);
+    let rest = rest(table.as_ref(), scene.brought(OBJECTS[0]), half);
+    let off = lab.object(0, 0).distance(rest);
+    assert!(off < 0.02, "{off} m from where it falls straight down to");
+    assert!(rest.z > 0.5, "on the table, not the floor");
+}
+
+#[test]
+fn with_no_hand_held_out_a_given_object_falls_to_the_table() {
+    let (body, arm) = reachy();
+    let mut lab = lab(&body, &arm, 1);
+    lab.hold_out_hand(0, false);
+    lab.perform(0, &gesture(&body, &arm, Gesture::Give));
+    let at = lab.object(0, 0);
+    let scene = Scene::default();
+    let hand = scene.caregiver_hand;
+    assert!(
+        at.truncate().distance(hand.truncate()) < 0.1,
+        "under the hand: {at}"
+    );
+    let table = Table::new(&OBJECTS, &[scene.body_point, scene.caregiver_hand], 0.025).unwrap();
+    assert!(
+        (at.z - table.top - 0.025).abs() < 0.01,
+        "on the table: {at}"
+    );
 }
 
 #[test]

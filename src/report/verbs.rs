@@ -93,8 +93,7 @@ fn planned<'s>(setup: &'s Setup, t: &Trial) -> Option<&'s [[f64; 3]]> {
     if !matches!(t.command.kind, CommandKind::Trained | CommandKind::Novel) {
         return None;
     }
-    let index = g as usize * setup.objects.len() + usize::from(o);
-    setup.gestures[index].as_ref().map(|p| p.path.as_slice())
+    setup.plan(g, usize::from(o)).map(|p| p.path.as_slice())
 }
 
 /// The words of a command as text.

@@ -1,13 +1,14 @@
 //! Validation of a parsed [`Scenario`] into the [`Setup`] that worlds are built from.
 
 use super::locate::Step::{self, Field, Index};
-use super::setup::{CaregiverParams, ConditionSetup, ObjectSetup, Setup};
+use super::setup::{CaregiverParams, ConditionSetup, ObjectSetup, PlaceSetup, Setup};
 use super::{Pairing, Presence, Scenario};
 use crate::caregiver::{Phrasebook, PresenceChange, PresenceSchedule};
 use crate::expression::{Feeling, antennas};
 use crate::kinematics::{Body, BodyError, Ik};
 use crate::lexicon::{Dictionary, Gesture, WordKind};
 use crate::motion::{Arm, Scene as MotionScene, Trajectory, plan};
+use crate::placement::{Table, rest};
 use crate::rng::name_key;
 use crate::stereo::{ReachByEye, StereoRig, looking_at};
 use glam::{DVec3, Vec3};
@@ -72,6 +73,17 @@ fn eyes(
         shoulder: body.joint_origin(shoulder),
         reach,
     })
+}
+
+/// The index of `at` among `spots`, added if it is not there yet.
+fn spot(spots: &mut Vec<DVec3>, at: DVec3) -> usize {
+    spots
+        .iter()
+        .position(|s| s.distance(at) < 1e-9)
+        .unwrap_or_else(|| {
+            spots.push(at);
+            spots.len() - 1
+        })
 }
 
 /// The robot's body and arm, from the URDF the scenario names (relative to the scenario file).
@@ -518,24 +530,45 @@ pub(super) fn compile(s: &Scenario, scenario_path: &Path) -> Result<Setup, Probl
                 .unwrap_or_default() as u8,
             features: o.features.clone(),
             position: Vec3::from(o.position),
-            reachable: arm.as_ref().is_some_and(|(body, arm)| {
-                let at = Vec3::from(o.position).as_dvec3();
-                Ik::default().solve(body, &arm.chain, at, &[]).is_ok()
-            }),
         })
         .collect::<Vec<_>>();
-    // Objects do not move yet: every gesture at every object is planned once, here.
+    // Where objects can stand: their homes, where a lone give leaves them, and where takes
+    // put them down (from any of these, closed under taking).
+    let scene = MotionScene::default();
+    let half = r.dynamics.object_half_size;
+    let homes: Vec<DVec3> = objects.iter().map(|o| o.position.as_dvec3()).collect();
+    let table = Table::new(&homes, &[scene.body_point, scene.caregiver_hand], half);
+    let mut spots = homes.clone();
+    let given = spot(&mut spots, rest(table.as_ref(), scene.caregiver_hand, half));
+    let mut taken_to = Vec::new();
+    while taken_to.len() < spots.len() {
+        let down = rest(table.as_ref(), scene.brought(spots[taken_to.len()]), half);
+        taken_to.push(spot(&mut spots, down) as u8);
+    }
+    let places: Vec<PlaceSetup> = spots
+        .iter()
+        .zip(taken_to)
+        .map(|(&at, taken_to)| PlaceSetup {
+            position: at.as_vec3(),
+            reachable: arm
+                .as_ref()
+                .is_some_and(|(body, arm)| Ik::default().solve(body, &arm.chain, at, &[]).is_ok()),
+            seen: eyes.is_none_or(|eyes| eyes.rig.project(at).is_some()),
+            taken_to,
+        })
+        .collect();
+    // Every gesture to every place is planned once, here.
     let gestures: Vec<Option<Trajectory>> = Gesture::ALL
         .iter()
-        .flat_map(|&g| objects.iter().map(move |o| (g, o)))
-        .map(|(g, o)| {
+        .flat_map(|&g| places.iter().map(move |p| (g, p)))
+        .map(|(g, p)| {
             let (body, arm) = arm.as_ref()?;
             plan(
                 body,
                 arm,
                 g,
-                o.position.as_dvec3(),
-                &MotionScene::default(),
+                p.position.as_dvec3(),
+                &scene,
                 r.trajectory_steps as usize,
             )
             .ok()
@@ -585,6 +618,9 @@ pub(super) fn compile(s: &Scenario, scenario_path: &Path) -> Result<Setup, Probl
         objects,
         population: pop.clone(),
         robot: r.clone(),
+        places,
+        given,
+        table,
         gestures,
         targets,
         limb: arm.map(Arc::new),

@@ -1,6 +1,6 @@
 //! The validated form of a scenario, from which worlds are built.
 
-use super::{Population, Robot, VerbModel};
+use super::{Population, Robot, Table as TableScope, VerbModel};
 use crate::caregiver::{Phrasebook, PresenceSchedule};
 #[cfg(doc)]
 use crate::expression::Feeling;
@@ -8,6 +8,7 @@ use crate::kinematics::Body;
 use crate::lexicon::{Dictionary, Gesture, WordId};
 use crate::motion::Arm;
 use crate::motion::Trajectory;
+use crate::placement::Table;
 use crate::stereo::ReachByEye;
 use glam::Vec3;
 use serde::Serialize;
@@ -42,8 +43,16 @@ pub struct Setup {
     pub population: Population,
     /// Robot parameters, as the scenario gives them.
     pub robot: Robot,
-    /// The trajectory of every gesture at every object, indexed by
-    /// `gesture as usize * objects + object`; `None` where the arm cannot make it.
+    /// Where objects can stand: every object's home (by object index), then where a give
+    /// leaves an object in the caregiver's absence, then where takes put objects down.
+    pub places: Vec<PlaceSetup>,
+    /// The place a give leaves its object at when no hand is held out: it falls onto the
+    /// table under where the hand would be.
+    pub given: usize,
+    /// The table under the objects' homes, reaching toward the body.
+    pub table: Option<Table>,
+    /// The trajectory of every gesture to every place, indexed by [`Setup::plan_index`];
+    /// `None` where the arm cannot make it.
     pub gestures: Vec<Option<Trajectory>>,
     /// The joint angles of each `gestures` entry as the verb model's targets, steps x joints.
     #[serde(skip)]
@@ -67,6 +76,38 @@ pub struct Setup {
     pub conditions: Vec<ConditionSetup>,
 }
 
+impl Setup {
+    /// The index in `gestures` and `targets` of `gesture` made to place `place`.
+    pub fn plan_index(&self, gesture: Gesture, place: usize) -> usize {
+        gesture as usize * self.places.len() + place
+    }
+
+    /// `gesture` planned to place `place` (an object's home when `place` is its index).
+    pub fn plan(&self, gesture: Gesture, place: usize) -> Option<&Trajectory> {
+        self.gestures.get(self.plan_index(gesture, place))?.as_ref()
+    }
+
+    /// Whether gestures move objects: each table has one robot (on a table shared by several,
+    /// objects stay at home, and one that is taken or given leaves it for `in_use_steps`).
+    pub fn objects_move(&self) -> bool {
+        self.population.robots == 1 || self.population.table == TableScope::PerRobot
+    }
+}
+
+/// A place an object can stand at, as the robot's arm and eyes find it.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct PlaceSetup {
+    /// An object's centre there, root frame, metres.
+    pub position: Vec3,
+    /// Whether the arm can reach it (inverse kinematics).
+    pub reachable: bool,
+    /// Whether both cameras see it (always, for a robot without eyes).
+    pub seen: bool,
+    /// The place a take from here puts the object down at: brought back toward the body in
+    /// its lane, let go, on the table below.
+    pub taken_to: u8,
+}
+
 /// An object's fixed description.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ObjectSetup {
@@ -74,11 +115,9 @@ pub struct ObjectSetup {
     pub name: WordId,
     /// Index of the need it satisfies.
     pub affords: u8,
-    /// Whether the robot's arm can reach it (inverse kinematics to its position).
-    pub reachable: bool,
     /// Visual features.
     pub features: Vec<f32>,
-    /// Position in the robot's frame, metres.
+    /// Its home: where it stands at the start, robot's frame, metres.
     pub position: Vec3,
 }
 

@@ -2,10 +2,11 @@
 
 use crate::lexicon::Gesture;
 use crate::motion::Scene as MotionScene;
+use crate::placement::Place;
 use crate::robot::{Act, Arm, aim, context_of};
 use crate::world::{
     Affordance, Attempt, Body, History, Intent, Memory, Motivation, Percept, Repertoire, Rules,
-    Sight, Stream, Threading, Workspace,
+    Sight, Stream, Surroundings, Threading, Whereabouts, Workspace,
 };
 use bevy_ecs::prelude::*;
 use rand::RngExt;
@@ -93,51 +94,65 @@ pub fn decide(
 
 /// Carries out gestures: a target truly out of reach (whatever the robot judged by eye) or
 /// off the table defeats a gesture that needs reach; a take within reach brings the object to
-/// the robot. A gesture made records its trajectory. In `dynamic` physics the arm plays the
-/// trajectory in the robot's rapier scene, and a hold, take or give whose grasp or carry
-/// fails there fails.
+/// the robot. A gesture is planned to where its target stands now, and one made to one of the
+/// scenario's places records its trajectory. In `dynamic` physics the arm plays the
+/// trajectory in the robot's rapier scene (the caregiver's hand held out if it is there), and
+/// a hold, take or give whose grasp or carry fails there fails.
 pub fn act(
     rules: Res<Rules>,
     threading: Res<Threading>,
+    objects: Query<&Whereabouts>,
     mut robots: Query<(
         &Intent,
         &Percept,
         &Body,
+        &Surroundings,
         &mut Attempt,
         Option<&mut Workspace>,
     )>,
 ) {
     let setup = &rules.setup;
-    let objects = setup.objects.len();
     each!(threading, robots, |(
         intent,
         percept,
         body,
+        surroundings,
         mut attempt,
-        workspace,
+        mut workspace,
     )| {
         *attempt = match intent.act {
             Act::Gesture(gesture, target) => {
                 // What the arm can do, whatever the robot judged.
                 let within = percept.on_table & body.reachable & (1 << target) != 0;
                 let mut reached = !gesture.needs_reach() || within;
-                let index = gesture as usize * objects + usize::from(target);
-                let planned = setup.gestures.get(index).and_then(Option::as_ref);
-                if let (true, Some(planned), Some(mut workspace)) = (reached, planned, workspace) {
-                    reached = workspace.0.carry_out(
-                        0,
-                        gesture,
-                        usize::from(target),
-                        planned,
-                        &MotionScene::default(),
-                    );
+                let object = usize::from(target);
+                let place = surroundings
+                    .0
+                    .get(object)
+                    .and_then(|&o| objects.get(o).ok())
+                    .map_or(Place::Known(target), |w| w.0);
+                let (lab, plans) = match workspace.as_deref_mut() {
+                    Some(Workspace { lab, plans }) => (Some(lab), Some(plans)),
+                    None => (None, None),
+                };
+                let (planned, trajectory) = match place {
+                    Place::Known(p) => (
+                        setup.plan(gesture, usize::from(p)),
+                        Some(setup.plan_index(gesture, usize::from(p)) as u16),
+                    ),
+                    Place::Free(_) => (
+                        plans.and_then(|p| p[object][gesture as usize].as_ref()),
+                        None,
+                    ),
+                };
+                if let (true, Some(planned), Some(lab)) = (reached, planned, lab) {
+                    lab.hold_out_hand(0, percept.caregiver_present);
+                    reached = lab.carry_out(0, gesture, object, planned, &MotionScene::default());
                 }
-                let taken = (reached && gesture == Gesture::Take).then_some(target);
-                let trajectory = (reached && planned.is_some()).then_some(index as u16);
                 Attempt {
                     reached,
-                    taken,
-                    trajectory,
+                    taken: (reached && gesture == Gesture::Take).then_some(target),
+                    trajectory: trajectory.filter(|_| reached && planned.is_some()),
                 }
             }
             Act::Say(_) | Act::Idle => Attempt {

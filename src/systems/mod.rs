@@ -21,6 +21,7 @@ mod decision;
 mod learning;
 mod motivation;
 mod perception;
+mod placement;
 mod table;
 mod verbs;
 
@@ -29,5 +30,6 @@ pub use decision::{act, decide};
 pub use learning::{learn, record, settle};
 pub use motivation::{advance_clock, draw_needs, repair, update_presence};
 pub use perception::perceive;
+pub use placement::{place_objects, tidy};
 pub use table::claim_objects;
 pub use verbs::{execute_commands, finish_training, hear_labels, issue_commands};

@@ -90,7 +90,6 @@ pub fn issue_commands(
     let Some(book) = &setup.commands else {
         return;
     };
-    let objects = setup.objects.len();
     for wards in &caregivers {
         for robot in wards.iter() {
             let Ok((verbs, mut commands)) = robots.get_mut(robot) else {
@@ -101,7 +100,7 @@ pub fn issue_commands(
                 |g, o| content_words(&setup.dictionary, book.label(g, o)),
                 |g| setup.verbs[g as usize],
                 |o| setup.objects[usize::from(o)].name,
-                |g, o| setup.gestures[g as usize * objects + usize::from(o)].is_some(),
+                |g, o| setup.plan(g, usize::from(o)).is_some(),
             );
         }
     }
@@ -120,7 +119,6 @@ pub fn execute_commands(
     let Some((body, arm)) = setup.limb.as_deref() else {
         return;
     };
-    let objects = setup.objects.len();
     each!(threading, robots, |(
         verbs,
         commands,
@@ -145,15 +143,15 @@ pub fn execute_commands(
                     // In dynamic physics the arm plays the trajectory; the path is the tip's.
                     let path = match workspace.as_mut() {
                         Some(workspace) => {
-                            let path = workspace.0.perform(0, &poses);
-                            workspace.0.tidy(0);
+                            let path = workspace.lab.perform(0, &poses);
+                            workspace.lab.tidy(0);
                             path
                         }
                         None => tip_path(body, arm, poses.iter().map(Vec::as_slice)),
                     };
                     let planned = match (command.kind, command.gesture, command.object) {
                         (CommandKind::Trained | CommandKind::Novel, Some(g), Some(o)) => {
-                            setup.gestures[g as usize * objects + usize::from(o)].as_ref()
+                            setup.plan(g, usize::from(o))
                         }
                         _ => None,
                     };

@@ -1,28 +1,37 @@
 //! Components of robots, their needs, objects and caregivers, and the world's resources.
 //!
 //! Every component but [`Workspace`] is serde-serializable: a world's whole state can be
-//! written out. A robot's rapier scene is built from the setup and its objects are put back
-//! after every gesture; what a snapshot lacks of it is the arm's last pose and motion.
+//! written out. A robot's rapier scene is built from the setup, and where its objects stand is
+//! in their [`Whereabouts`]; what a snapshot lacks of it is the arm's last pose and motion and
+//! the objects' orientations.
 
 use crate::bandit::ContextualBandit;
 use crate::caregiver::{CaregiverMemory, PresenceSchedule, Stimulus};
 use crate::expression::Feeling;
 use crate::lexicon::{Gesture, WordId, WordSet};
 use crate::lms::Lms;
+use crate::motion::Trajectory;
 use crate::physics::Lab;
+use crate::placement::Place;
 use crate::rng::AgentRng;
 use crate::robot::{Act, Arms};
 use crate::scenario::Setup;
 use crate::verbs::{Command, Trial, VerbLearner};
 use bevy_ecs::prelude::*;
-use glam::Vec3;
 use serde::{Deserialize, Serialize};
 use smallvec::SmallVec;
 use std::sync::Arc;
 
-/// A robot's rapier scene, in `dynamic` physics only: its arm and its table's objects.
+/// A robot's rapier scene, in `dynamic` physics only: its arm and its table's objects, and
+/// the gestures planned to objects that physics left off the scenario's places.
 #[derive(Component)]
-pub struct Workspace(pub Box<Lab>);
+pub struct Workspace {
+    /// The rapier scene (one robot scene).
+    pub lab: Box<Lab>,
+    /// By object index: every gesture (by `Gesture as usize`) planned to where the object
+    /// stands, while it stands at a [`Place::Free`]; `None` where the arm cannot make it.
+    pub plans: Vec<[Option<Trajectory>; 4]>,
+}
 
 /// Which repetition and which robot of it an entity is.
 #[derive(Component, Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
@@ -99,6 +108,16 @@ pub struct Body {
     pub judged: u64,
     /// Bit i set: object i is within the arm's reach at its place.
     pub reachable: u64,
+}
+
+/// The robot's eyes: the stream of their image noise, and what they judged of the objects'
+/// homes at the first look (the robot remembers its table).
+#[derive(Component, Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Eyes {
+    /// Draws the pixel noise of each look.
+    pub rng: AgentRng,
+    /// Bit i set: the home of object i looked within reach.
+    pub homes: u64,
 }
 
 /// The objects on the robot's table, in object-index order.
@@ -264,9 +283,9 @@ pub struct InUse {
     pub claim: Option<(RobotId, Entity)>,
 }
 
-/// An object's position in the robot's frame, metres.
+/// Where an object stands now: at its home, where a gesture left it, or where physics did.
 #[derive(Component, Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Position(pub Vec3);
+pub struct Whereabouts(pub Place);
 
 /// The caregiver's memory: its bandit, shared by its robots or one per robot.
 #[derive(Component, Clone, Debug, PartialEq, Serialize, Deserialize)]

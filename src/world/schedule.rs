@@ -18,9 +18,9 @@ pub enum Stage {
     Perception,
     /// Robots pick a context row, a word or gesture, and a target.
     Decision,
-    /// Gestures act on objects.
+    /// Gestures act on objects, which stay where the gestures leave them.
     Action,
-    /// Caregivers hand over objects and label gestures.
+    /// Caregivers hand over objects, label gestures, and put moved objects back.
     Caregiver,
     /// Contested objects are settled, rewards too, and caregivers learn from the robots'
     /// feedback.
@@ -61,8 +61,12 @@ pub fn schedule() -> Schedule {
             .in_set(Stage::Motivation),
         systems::perceive.in_set(Stage::Perception),
         systems::decide.in_set(Stage::Decision),
-        systems::act.in_set(Stage::Action),
-        systems::respond.in_set(Stage::Caregiver),
+        (systems::act, systems::place_objects)
+            .chain()
+            .in_set(Stage::Action),
+        (systems::respond, systems::tidy)
+            .chain()
+            .in_set(Stage::Caregiver),
         (systems::claim_objects, systems::settle, systems::observe)
             .chain()
             .in_set(Stage::Outcome),

@@ -15,6 +15,7 @@ pub struct RobotState {
     pub stream: Stream,
     pub motivation: Motivation,
     pub body: Body,
+    pub eyes: Eyes,
     pub surroundings: Surroundings,
     pub cared_by: CaredBy,
     pub percept: Percept,
@@ -54,7 +55,7 @@ pub struct ObjectState {
     pub name: ObjectName,
     pub features: Features,
     pub affords: Affords,
-    pub position: Position,
+    pub whereabouts: Whereabouts,
     pub in_use: InUse,
 }
 
@@ -102,6 +103,7 @@ pub fn snapshot(world: &mut World) -> WorldState {
                 &Stream,
                 &Motivation,
                 &Body,
+                &Eyes,
                 &Surroundings,
                 &CaredBy,
                 &Percept,
@@ -125,10 +127,11 @@ pub fn snapshot(world: &mut World) -> WorldState {
             stream: a.1.clone(),
             motivation: *a.2,
             body: *a.3,
-            surroundings: a.4.clone(),
-            cared_by: *a.5,
-            percept: *a.6,
-            sight: a.7.clone(),
+            eyes: a.4.clone(),
+            surroundings: a.5.clone(),
+            cared_by: *a.6,
+            percept: *a.7,
+            sight: a.8.clone(),
             memory: b.0.clone(),
             repertoire: b.1.clone(),
             lexicon: b.2.clone(),
@@ -160,18 +163,18 @@ pub fn snapshot(world: &mut World) -> WorldState {
             &ObjectName,
             &Features,
             &Affords,
-            &Position,
+            &Whereabouts,
             &InUse,
         )>()
         .iter(world)
         .map(
-            |(entity, id, name, features, affords, position, in_use)| ObjectState {
+            |(entity, id, name, features, affords, whereabouts, in_use)| ObjectState {
                 entity,
                 id: *id,
                 name: *name,
                 features: features.clone(),
                 affords: *affords,
-                position: *position,
+                whereabouts: *whereabouts,
                 in_use: *in_use,
             },
         )

@@ -8,9 +8,10 @@ use crate::lms::Lms;
 use crate::lstm::{Adam, Shape};
 use crate::motion::Scene as MotionScene;
 use crate::physics::{Lab, Physics};
+use crate::placement::Place;
 use crate::rng::{Role, stream};
 use crate::robot::{Act, Arm, Arms};
-use crate::scenario::{MemoryScope, ObjectSetup, Setup, Table};
+use crate::scenario::{MemoryScope, PlaceSetup, Setup, Table};
 use crate::verbs::VerbLearner;
 use bevy_ecs::prelude::*;
 use glam::DVec3;
@@ -65,7 +66,7 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                         ObjectName(o.name),
                         Features(o.features.clone()),
                         Affords(o.affords),
-                        Position(o.position),
+                        Whereabouts(Place::Known(i as u8)),
                         InUse::default(),
                     ))
                     .id()
@@ -126,16 +127,13 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
     let words = setup.dictionary.len();
     // Proto-words and nouns are interned first, so the naming outputs are word ids 0..utterable.
     let utterable = setup.proto_words.len() + setup.objects.len();
-    // What the body can reach and what the cameras see are the same for every robot.
-    let reachable = objects_where(setup, |o| o.reachable);
-    let seen = objects_where(setup, |o| {
-        setup
-            .eyes
-            .is_none_or(|eyes| eyes.rig.project(o.position.as_dvec3()).is_some())
-    });
+    // What the body can reach and what the cameras see at the homes is the same for every robot.
+    let reachable = homes_where(setup, |p| p.reachable);
+    let seen = homes_where(setup, |p| p.seen);
     (0..setup.population.robots)
         .map(|index| {
             let objects = shared.clone().unwrap_or_else(|| table(world, Some(index)));
+            let eyes = first_look(setup, reachable, condition.key, rep, index);
             let robot = world
                 .spawn((
                     (
@@ -144,9 +142,10 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                         Motivation::default(),
                         Body {
                             seen,
-                            judged: judge_reach(setup, reachable, condition.key, rep, index),
+                            judged: eyes.homes,
                             reachable,
                         },
+                        eyes,
                         Surroundings(objects.into_iter().collect()),
                         CaredBy(
                             caregivers[attended_by(
@@ -189,7 +188,7 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                 ))
                 .id();
             if let (Physics::Dynamic, Some(limb)) = (setup.robot.physics, &setup.limb) {
-                let places: Vec<DVec3> = setup
+                let homes: Vec<DVec3> = setup
                     .objects
                     .iter()
                     .map(|o| o.position.as_dvec3())
@@ -197,12 +196,15 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                 let lab = Lab::new(
                     &limb.0,
                     &limb.1,
-                    &places,
+                    &homes,
                     &MotionScene::default(),
                     1,
                     setup.robot.dynamics,
                 );
-                world.entity_mut(robot).insert(Workspace(Box::new(lab)));
+                world.entity_mut(robot).insert(Workspace {
+                    lab: Box::new(lab),
+                    plans: vec![Default::default(); homes.len()],
+                });
             }
             if let (Some(model), Some(limb)) = (&setup.verb_model, &setup.limb) {
                 let shape = Shape {
@@ -230,26 +232,27 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
         .collect()
 }
 
-/// The objects for which `keep` holds, as a mask (bit i: object i).
-fn objects_where(setup: &Setup, mut keep: impl FnMut(&ObjectSetup) -> bool) -> u64 {
-    setup
-        .objects
+/// The objects whose home satisfies `keep`, as a mask (bit i: object i).
+fn homes_where(setup: &Setup, mut keep: impl FnMut(&PlaceSetup) -> bool) -> u64 {
+    setup.places[..setup.objects.len()]
         .iter()
         .enumerate()
-        .filter(|(_, o)| keep(o))
+        .filter(|(_, p)| keep(p))
         .fold(0, |mask, (i, _)| mask | (1 << i))
 }
 
-/// Which objects robot `index` of repetition `rep` judges within reach from one look with its
-/// stereo cameras; without eyes, the arm's truth `reachable`.
-fn judge_reach(setup: &Setup, reachable: u64, condition: u64, rep: u32, index: u32) -> u64 {
-    let Some(eyes) = setup.eyes else {
-        return reachable;
-    };
+/// Robot `index` of repetition `rep` looks at its table once with its stereo cameras: its
+/// eyes' stream, and which homes it judges within reach (without eyes, the arm's truth
+/// `reachable`).
+fn first_look(setup: &Setup, reachable: u64, condition: u64, rep: u32, index: u32) -> Eyes {
     let mut rng = stream(setup.seed, condition, rep, Role::Vision, index);
-    objects_where(setup, |o| {
-        eyes.looks_within(o.position.as_dvec3(), &mut rng)
-    })
+    let homes = match setup.eyes {
+        Some(eyes) => homes_where(setup, |p| {
+            eyes.looks_within(p.position.as_dvec3(), &mut rng)
+        }),
+        None => reachable,
+    };
+    Eyes { rng, homes }
 }
 
 #[cfg(test)]

@@ -1,0 +1,207 @@
+//! Where gestures leave objects, what the robot sees of them there, and the caregiver putting
+//! them back.
+
+use crate::lexicon::Gesture;
+use crate::motion::{Scene as MotionScene, plan};
+use crate::placement::Place;
+use crate::robot::Act;
+use crate::scenario::Setup;
+use crate::world::{
+    Attempt, Body, CaredBy, Eyes, Intent, Percept, Presence, Rules, SceneRevision, Surroundings,
+    Whereabouts, Workspace,
+};
+use bevy_ecs::prelude::*;
+use glam::{DVec3, Vec3};
+
+/// How far an object must be from where it stood to count as moved, and how near one of the
+/// scenario's places to count as there, metres.
+const MOVED: f64 = 0.02;
+
+/// Where this step's gestures left the objects, on tables with one robot: in kinematic
+/// physics a take puts its object down in front of the body in its lane, and a give with no caregiver
+/// there lets it fall where the hand would be; in dynamic physics every object is where the
+/// robot's scene left it after the gesture. The robot looks at each object that moved.
+pub fn place_objects(
+    rules: Res<Rules>,
+    mut revision: ResMut<SceneRevision>,
+    mut objects: Query<&mut Whereabouts>,
+    mut robots: Query<(
+        &Intent,
+        &Attempt,
+        &Percept,
+        &Surroundings,
+        &mut Body,
+        &mut Eyes,
+        Option<&mut Workspace>,
+    )>,
+) {
+    let setup = &rules.setup;
+    if !setup.objects_move() {
+        return;
+    }
+    let mut moved = false;
+    for (intent, attempt, percept, surroundings, mut body, mut eyes, mut workspace) in &mut robots {
+        let Act::Gesture(gesture, target) = intent.act else {
+            continue;
+        };
+        for (i, &entity) in surroundings.0.iter().enumerate() {
+            let Ok(mut whereabouts) = objects.get_mut(entity) else {
+                continue;
+            };
+            let now = match workspace.as_deref() {
+                Some(workspace) => {
+                    let at = workspace.lab.object(0, i);
+                    (at.distance(position(setup, whereabouts.0)) > MOVED)
+                        .then(|| settled(setup, at))
+                }
+                None if i != usize::from(target) || !attempt.reached => None,
+                None => match (gesture, whereabouts.0) {
+                    (Gesture::Take, Place::Known(p)) => Some(setup.places[usize::from(p)].taken_to),
+                    (Gesture::Give, _) if !percept.caregiver_present => Some(setup.given as u8),
+                    _ => None,
+                }
+                .map(Place::Known),
+            };
+            let Some(now) = now else {
+                continue;
+            };
+            whereabouts.0 = now;
+            let plans = workspace.as_deref_mut().map(|w| &mut w.plans[i]);
+            look(setup, &mut body, &mut eyes, plans, i, now);
+            moved = true;
+        }
+    }
+    if moved {
+        revision.0 += 1;
+    }
+}
+
+/// A caregiver who is there puts back home every object its robot moved; the robot, who
+/// remembers its table, judges them as at its first look.
+pub fn tidy(
+    rules: Res<Rules>,
+    mut revision: ResMut<SceneRevision>,
+    caregivers: Query<&Presence>,
+    mut objects: Query<&mut Whereabouts>,
+    mut robots: Query<(
+        &CaredBy,
+        &Surroundings,
+        &mut Body,
+        &Eyes,
+        Option<&mut Workspace>,
+    )>,
+) {
+    let setup = &rules.setup;
+    if !setup.objects_move() {
+        return;
+    }
+    let mut moved = false;
+    for (cared_by, surroundings, mut body, eyes, workspace) in &mut robots {
+        if !caregivers.get(cared_by.0).is_ok_and(|p| p.present) {
+            continue;
+        }
+        let mut away = false;
+        for (i, &entity) in surroundings.0.iter().enumerate() {
+            let Ok(mut whereabouts) = objects.get_mut(entity) else {
+                continue;
+            };
+            let home = Place::Known(i as u8);
+            if whereabouts.0 == home {
+                continue;
+            }
+            whereabouts.0 = home;
+            let place = &setup.places[i];
+            let bit = 1u64 << i;
+            set(&mut body.seen, bit, place.seen);
+            set(&mut body.reachable, bit, place.reachable);
+            set(&mut body.judged, bit, eyes.homes & bit != 0);
+            away = true;
+        }
+        if let (true, Some(mut workspace)) = (away, workspace) {
+            workspace.lab.tidy(0);
+        }
+        moved |= away;
+    }
+    if moved {
+        revision.0 += 1;
+    }
+}
+
+/// Where an object at `place` stands, root frame, metres.
+fn position(setup: &Setup, place: Place) -> DVec3 {
+    match place {
+        Place::Known(p) => setup.places[usize::from(p)].position.as_dvec3(),
+        Place::Free(at) => Vec3::from(at).as_dvec3(),
+    }
+}
+
+/// The place an object resting at `at` is at: the scenario's nearest place if it is within
+/// `MOVED` of one, otherwise free.
+fn settled(setup: &Setup, at: DVec3) -> Place {
+    setup
+        .places
+        .iter()
+        .enumerate()
+        .map(|(p, place)| (p, place.position.as_dvec3().distance(at)))
+        .filter(|&(_, d)| d <= MOVED)
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map_or(Place::Free(at.as_vec3().to_array()), |(p, _)| {
+            Place::Known(p as u8)
+        })
+}
+
+/// The robot looks at object `object` now at `place`: whether both cameras see it, whether it
+/// judges it within reach (a fresh stereo estimate; a home as at the first look), and whether
+/// the arm can reach it. At a free place (dynamic physics) every gesture is planned there.
+fn look(
+    setup: &Setup,
+    body: &mut Body,
+    eyes: &mut Eyes,
+    plans: Option<&mut [Option<crate::motion::Trajectory>; 4]>,
+    object: usize,
+    place: Place,
+) {
+    let at = position(setup, place);
+    let (seen, reachable) = match place {
+        Place::Known(p) => {
+            let known = &setup.places[usize::from(p)];
+            (known.seen, known.reachable)
+        }
+        Place::Free(_) => {
+            let seen = setup.eyes.is_none_or(|e| e.rig.project(at).is_some());
+            let reachable = setup.limb.as_deref().is_some_and(|(body, arm)| {
+                crate::kinematics::Ik::default()
+                    .solve(body, &arm.chain, at, &[])
+                    .is_ok()
+            });
+            (seen, reachable)
+        }
+    };
+    let judged = match (place, setup.eyes) {
+        (Place::Known(p), _) if usize::from(p) < setup.objects.len() => eyes.homes & (1 << p) != 0,
+        (_, Some(e)) => e.looks_within(at, &mut eyes.rng),
+        (_, None) => reachable,
+    };
+    let bit = 1u64 << object;
+    set(&mut body.seen, bit, seen);
+    set(&mut body.reachable, bit, reachable);
+    set(&mut body.judged, bit, judged);
+    if let (Some(plans), Some((limb, arm))) = (plans, setup.limb.as_deref()) {
+        *plans = match place {
+            Place::Known(_) => Default::default(),
+            Place::Free(_) => Gesture::ALL.map(|g| {
+                let steps = setup.robot.trajectory_steps as usize;
+                plan(limb, arm, g, at, &MotionScene::default(), steps).ok()
+            }),
+        };
+    }
+}
+
+/// Sets or clears `bit` of `mask`.
+fn set(mask: &mut u64, bit: u64, on: bool) {
+    if on {
+        *mask |= bit;
+    } else {
+        *mask &= !bit;
+    }
+}
