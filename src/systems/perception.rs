@@ -6,8 +6,9 @@ use crate::world::{
 };
 use bevy_ecs::prelude::*;
 
-/// Sees whether the caregiver is present and, when the scene has changed, which objects are
-/// on the table, which of them the robot judges within reach, and what they look like.
+/// Sees whether the caregiver is present, which objects on the table the robot judges within
+/// reach (its `Body`, updated whenever an object moves) and, when objects have left or come
+/// back to the table, which are on it and what they look like.
 pub fn perceive(
     threading: Res<Threading>,
     rules: Res<Rules>,
@@ -32,7 +33,7 @@ pub fn perceive(
             percept.caregiver_present = present;
         }
         if every_step || percept.revision != revision.0 {
-            let (mut on_table, mut within_reach) = (0u64, 0u64);
+            let mut on_table = 0u64;
             sight.features.clear();
             for (i, &object) in surroundings.0.iter().enumerate() {
                 let Ok((features, in_use)) = objects.get(object) else {
@@ -40,14 +41,16 @@ pub fn perceive(
                 };
                 if in_use.until <= clock.0 {
                     on_table |= 1 << i;
-                    within_reach |= body.judged & (1 << i);
                 }
                 sight.stride = features.0.len();
                 sight.features.extend_from_slice(&features.0);
             }
             percept.on_table = on_table;
-            percept.within_reach = within_reach;
             percept.revision = revision.0;
+        }
+        let within_reach = percept.on_table & body.judged;
+        if percept.within_reach != within_reach {
+            percept.within_reach = within_reach;
         }
     });
 }

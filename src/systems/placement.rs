@@ -7,8 +7,8 @@ use crate::placement::Place;
 use crate::robot::Act;
 use crate::scenario::Setup;
 use crate::world::{
-    Attempt, Body, CaredBy, Eyes, Intent, Percept, Presence, Rules, SceneRevision, Surroundings,
-    Whereabouts, Workspace,
+    Attempt, Body, CaredBy, Eyes, Intent, Percept, Presence, Rules, Surroundings, Whereabouts,
+    Workspace,
 };
 use bevy_ecs::prelude::*;
 use glam::{DVec3, Vec3};
@@ -23,7 +23,6 @@ const MOVED: f64 = 0.02;
 /// robot's scene left it after the gesture. The robot looks at each object that moved.
 pub fn place_objects(
     rules: Res<Rules>,
-    mut revision: ResMut<SceneRevision>,
     mut objects: Query<&mut Whereabouts>,
     mut robots: Query<(
         &Intent,
@@ -39,7 +38,6 @@ pub fn place_objects(
     if !setup.objects_move() {
         return;
     }
-    let mut moved = false;
     for (intent, attempt, percept, surroundings, mut body, mut eyes, mut workspace) in &mut robots {
         let Act::Gesture(gesture, target) = intent.act else {
             continue;
@@ -68,11 +66,7 @@ pub fn place_objects(
             whereabouts.0 = now;
             let plans = workspace.as_deref_mut().map(|w| &mut w.plans[i]);
             look(setup, &mut body, &mut eyes, plans, i, now);
-            moved = true;
         }
-    }
-    if moved {
-        revision.0 += 1;
     }
 }
 
@@ -80,7 +74,6 @@ pub fn place_objects(
 /// remembers its table, judges them as at its first look.
 pub fn tidy(
     rules: Res<Rules>,
-    mut revision: ResMut<SceneRevision>,
     caregivers: Query<&Presence>,
     mut objects: Query<&mut Whereabouts>,
     mut robots: Query<(
@@ -95,7 +88,6 @@ pub fn tidy(
     if !setup.objects_move() {
         return;
     }
-    let mut moved = false;
     for (cared_by, surroundings, mut body, eyes, workspace) in &mut robots {
         if !caregivers.get(cared_by.0).is_ok_and(|p| p.present) {
             continue;
@@ -120,10 +112,6 @@ pub fn tidy(
         if let (true, Some(mut workspace)) = (away, workspace) {
             workspace.lab.tidy(0);
         }
-        moved |= away;
-    }
-    if moved {
-        revision.0 += 1;
     }
 }
 

@@ -143,7 +143,7 @@ pub struct Percept {
     pub on_table: u64,
     /// Bit i set: object i is on the table and judged within reach.
     pub within_reach: u64,
-    /// The scene revision `within_reach` was computed at.
+    /// The scene revision `on_table` was computed at.
     pub revision: u64,
 }
 
@@ -315,7 +315,8 @@ pub struct Presence {
 #[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Clock(pub u32);
 
-/// Incremented whenever an object moves, so that perception recomputes reach.
+/// Incremented whenever objects leave or come back to a table, so that perception looks
+/// at the tables again.
 #[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct SceneRevision(pub u64);
 
