@@ -42,30 +42,39 @@ pub fn place_objects(
         let Act::Gesture(gesture, target) = intent.act else {
             continue;
         };
-        for (i, &entity) in surroundings.0.iter().enumerate() {
-            let Ok(mut whereabouts) = objects.get_mut(entity) else {
-                continue;
-            };
-            let now = match workspace.as_deref() {
-                Some(workspace) => {
-                    let at = workspace.lab.object(0, i);
-                    (at.distance(position(setup, whereabouts.0)) > MOVED)
-                        .then(|| settled(setup, at))
+        let target = usize::from(target);
+        if let Some(workspace) = workspace.as_deref_mut() {
+            // Anything in the scene may have moved.
+            for (i, &entity) in surroundings.0.iter().enumerate() {
+                let Ok(mut whereabouts) = objects.get_mut(entity) else {
+                    continue;
+                };
+                let at = workspace.lab.object(0, i);
+                if at.distance(position(setup, whereabouts.0)) > MOVED {
+                    whereabouts.0 = settled(setup, at);
+                    let plans = Some(&mut workspace.plans[i]);
+                    look(setup, &mut body, &mut eyes, plans, i, whereabouts.0);
                 }
-                None if i != usize::from(target) || !attempt.reached => None,
-                None => match (gesture, whereabouts.0) {
-                    (Gesture::Take, Place::Known(p)) => Some(setup.places[usize::from(p)].taken_to),
-                    (Gesture::Give, _) if !percept.caregiver_present => Some(setup.given as u8),
-                    _ => None,
-                }
-                .map(Place::Known),
-            };
-            let Some(now) = now else {
-                continue;
-            };
+            }
+            continue;
+        }
+        let moves = attempt.reached
+            && (gesture == Gesture::Take || gesture == Gesture::Give && !percept.caregiver_present);
+        let Some(mut whereabouts) = surroundings
+            .0
+            .get(target)
+            .filter(|_| moves)
+            .and_then(|&o| objects.get_mut(o).ok())
+        else {
+            continue;
+        };
+        let now = Place::Known(match (gesture, whereabouts.0) {
+            (Gesture::Take, Place::Known(p)) => setup.places[usize::from(p)].taken_to,
+            _ => setup.given as u8,
+        });
+        if now != whereabouts.0 {
             whereabouts.0 = now;
-            let plans = workspace.as_deref_mut().map(|w| &mut w.plans[i]);
-            look(setup, &mut body, &mut eyes, plans, i, now);
+            look(setup, &mut body, &mut eyes, None, target, now);
         }
     }
 }
@@ -89,27 +98,25 @@ pub fn tidy(
         return;
     }
     for (cared_by, surroundings, mut body, eyes, workspace) in &mut robots {
-        if !caregivers.get(cared_by.0).is_ok_and(|p| p.present) {
+        if body.away == 0 || !caregivers.get(cared_by.0).is_ok_and(|p| p.present) {
             continue;
         }
-        let mut away = false;
         for (i, &entity) in surroundings.0.iter().enumerate() {
+            let bit = 1u64 << i;
+            if body.away & bit == 0 {
+                continue;
+            }
             let Ok(mut whereabouts) = objects.get_mut(entity) else {
                 continue;
             };
-            let home = Place::Known(i as u8);
-            if whereabouts.0 == home {
-                continue;
-            }
-            whereabouts.0 = home;
+            whereabouts.0 = Place::Known(i as u8);
             let place = &setup.places[i];
-            let bit = 1u64 << i;
             set(&mut body.seen, bit, place.seen);
             set(&mut body.reachable, bit, place.reachable);
             set(&mut body.judged, bit, eyes.homes & bit != 0);
-            away = true;
         }
-        if let (true, Some(mut workspace)) = (away, workspace) {
+        body.away = 0;
+        if let Some(mut workspace) = workspace {
             workspace.lab.tidy(0);
         }
     }
@@ -174,6 +181,7 @@ fn look(
     set(&mut body.seen, bit, seen);
     set(&mut body.reachable, bit, reachable);
     set(&mut body.judged, bit, judged);
+    set(&mut body.away, bit, place != Place::Known(object as u8));
     if let (Some(plans), Some((limb, arm))) = (plans, setup.limb.as_deref()) {
         *plans = match place {
             Place::Known(_) => Default::default(),

@@ -108,6 +108,8 @@ pub struct Body {
     pub judged: u64,
     /// Bit i set: object i is within the arm's reach at its place.
     pub reachable: u64,
+    /// Bit i set: object i is away from its home.
+    pub away: u64,
 }
 
 /// The robot's eyes: the stream of their image noise, and what they judged of the objects'

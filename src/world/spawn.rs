@@ -144,6 +144,7 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                             seen,
                             judged: eyes.homes,
                             reachable,
+                            away: 0,
                         },
                         eyes,
                         Surroundings(objects.into_iter().collect()),
