@@ -106,6 +106,23 @@ fn a_taken_object_let_go_falls_onto_the_table_in_front_of_the_body() {
 }
 
 #[test]
+fn an_object_let_go_beside_the_table_falls_to_the_floor() {
+    let (body, arm) = reachy();
+    let mut lab = lab(&body, &arm, 1);
+    // A give to a hand beyond the table's edge, where this lab has no hand.
+    let beside = Scene {
+        caregiver_hand: DVec3::new(0.15, -0.55, 0.95),
+        ..Scene::default()
+    };
+    let give = plan(&body, &arm, Gesture::Give, OBJECTS[0], &beside, 50).expect("reachable");
+    lab.perform(0, &give.angles);
+    assert_eq!(lab.held(0), None, "let go");
+    let at = lab.object(0, 0);
+    let half = Dynamics::default().object_half_size;
+    assert!((at.z - half).abs() < 0.01, "on the floor: {at}");
+}
+
+#[test]
 fn with_no_hand_held_out_a_given_object_falls_to_the_table() {
     let (body, arm) = reachy();
     let mut lab = lab(&body, &arm, 1);
