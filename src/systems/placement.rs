@@ -1,8 +1,9 @@
 //! Where gestures leave objects, what the robot sees of them there, and the caregiver putting
 //! them back.
 
+use crate::kinematics::Ik;
 use crate::lexicon::Gesture;
-use crate::motion::{Scene as MotionScene, plan};
+use crate::motion::{Scene as MotionScene, Trajectory, plan};
 use crate::placement::Place;
 use crate::robot::Act;
 use crate::scenario::Setup;
@@ -18,9 +19,10 @@ use glam::{DVec3, Vec3};
 const MOVED: f64 = 0.02;
 
 /// Where this step's gestures left the objects, on tables with one robot: in kinematic
-/// physics a take puts its object down in front of the body in its lane, and a give with no caregiver
-/// there lets it fall where the hand would be; in dynamic physics every object is where the
-/// robot's scene left it after the gesture. The robot looks at each object that moved.
+/// physics a take puts its object down in front of the body in its lane, and a give with no
+/// caregiver there lets it fall where the hand would be; in dynamic physics every object is
+/// where the robot's scene left it after the gesture. The robot looks at each object that
+/// moved.
 pub fn place_objects(
     rules: Res<Rules>,
     mut objects: Query<&mut Whereabouts>,
@@ -52,7 +54,10 @@ pub fn place_objects(
                 let at = workspace.lab.object(0, i);
                 if at.distance(position(setup, whereabouts.0)) > MOVED {
                     whereabouts.0 = settled(setup, at);
-                    let plans = Some(&mut workspace.plans[i]);
+                    // A caregiver who is there puts it back before the robot acts again.
+                    let plans = &mut workspace.plans[i];
+                    *plans = Default::default();
+                    let plans = (!percept.caregiver_present).then_some(plans);
                     look(setup, &mut body, &mut eyes, plans, i, whereabouts.0);
                 }
             }
@@ -147,12 +152,13 @@ fn settled(setup: &Setup, at: DVec3) -> Place {
 
 /// The robot looks at object `object` now at `place`: whether both cameras see it, whether it
 /// judges it within reach (a fresh stereo estimate; a home as at the first look), and whether
-/// the arm can reach it. At a free place (dynamic physics) every gesture is planned there.
+/// the arm can reach it. At a free place (dynamic physics) every gesture is planned there, into
+/// `plans`, if given.
 fn look(
     setup: &Setup,
     body: &mut Body,
     eyes: &mut Eyes,
-    plans: Option<&mut [Option<crate::motion::Trajectory>; 4]>,
+    plans: Option<&mut [Option<Trajectory>; 4]>,
     object: usize,
     place: Place,
 ) {
@@ -164,11 +170,10 @@ fn look(
         }
         Place::Free(_) => {
             let seen = setup.eyes.is_none_or(|e| e.rig.project(at).is_some());
-            let reachable = setup.limb.as_deref().is_some_and(|(body, arm)| {
-                crate::kinematics::Ik::default()
-                    .solve(body, &arm.chain, at, &[])
-                    .is_ok()
-            });
+            let reachable = setup
+                .limb
+                .as_deref()
+                .is_some_and(|(body, arm)| Ik::default().solve(body, &arm.chain, at, &[]).is_ok());
             (seen, reachable)
         }
     };
@@ -182,14 +187,10 @@ fn look(
     set(&mut body.reachable, bit, reachable);
     set(&mut body.judged, bit, judged);
     set(&mut body.away, bit, place != Place::Known(object as u8));
-    if let (Some(plans), Some((limb, arm))) = (plans, setup.limb.as_deref()) {
-        *plans = match place {
-            Place::Known(_) => Default::default(),
-            Place::Free(_) => Gesture::ALL.map(|g| {
-                let steps = setup.robot.trajectory_steps as usize;
-                plan(limb, arm, g, at, &MotionScene::default(), steps).ok()
-            }),
-        };
+    if let (Some(plans), Some((limb, arm)), Place::Free(_)) = (plans, setup.limb.as_deref(), place)
+    {
+        let steps = setup.robot.trajectory_steps as usize;
+        *plans = Gesture::ALL.map(|g| plan(limb, arm, g, at, &MotionScene::default(), steps).ok());
     }
 }
 
