@@ -97,7 +97,8 @@ pub struct Drive(pub f32);
 
 /// The robot's body as far as reaching goes: which objects of its table its arm can reach
 /// where they stand (found by inverse kinematics of the scenario's URDF), and which it
-/// judges by eye to be within reach (its stereo estimate, once at the start).
+/// judges by eye to be within reach (its stereo estimate at the first look, and again
+/// whenever an object moves).
 #[derive(Component, Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Body {
     /// Bit i set: both cameras see object i where it stands (an unseen object is never the
