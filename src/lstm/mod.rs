@@ -11,7 +11,7 @@ mod activation;
 mod gemm;
 mod pass;
 
-pub use pass::Pass;
+pub use pass::{Pass, SILENCE};
 
 use rand::{Rng, RngExt};
 use serde::{Deserialize, Serialize};

@@ -11,6 +11,12 @@ use super::{Layout, Seq2Seq, Shape};
 /// No word at this encoder step: phrases shorter than the batch's longest start late.
 const NONE: u32 = u32::MAX;
 
+/// A silent encoder step: the cell runs on without a word.
+const SILENT: u32 = u32::MAX - 1;
+
+/// The input index that stands for a silent step in a loaded phrase.
+pub const SILENCE: u16 = u16::MAX;
+
 /// Scratch for training and running a [`Seq2Seq`] on a batch of phrases; reusable across
 /// models of the same shape and batches of any size.
 #[derive(Clone, Debug, Default)]
@@ -99,7 +105,10 @@ impl Pass {
             let (phrase, target) = sample(b);
             let late = words - phrase.len();
             for (s, &w) in phrase.iter().enumerate() {
-                self.tokens[(late + s) * batch + b] = u32::from(w);
+                self.tokens[(late + s) * batch + b] = match w {
+                    SILENCE => SILENT,
+                    w => u32::from(w),
+                };
             }
             match target {
                 Some(target) => {
@@ -174,7 +183,7 @@ impl Pass {
             for (b, pre) in gates.chunks_exact_mut(h4).enumerate() {
                 pre.copy_from_slice(&w[lay.enc_b..lay.enc_b + h4]);
                 let token = self.tokens[s * bn + b];
-                if token != NONE {
+                if token != NONE && token != SILENT {
                     let row = lay.words + token as usize * h4;
                     for (p, x) in pre.iter_mut().zip(&w[row..row + h4]) {
                         *p += x;
@@ -388,6 +397,7 @@ impl Pass {
                 let da = &mut self.da[b * h4..(b + 1) * h4];
                 match self.tokens[s * bn + b] {
                     NONE => da.fill(0.0),
+                    SILENT => {}
                     token => {
                         let row = lay.words + token as usize * h4;
                         for (gw, d) in g[row..row + h4].iter_mut().zip(da.iter()) {

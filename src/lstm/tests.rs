@@ -30,7 +30,8 @@ fn gradients_match_finite_differences() {
         steps: 4,
     };
     let mut m = model(shape, 3);
-    let phrases: [&[u16]; 3] = [&[0, 2], &[1], &[2, 1, 0]];
+    // A phrase that starts late, one with a silent step, and a full one.
+    let phrases: [&[u16]; 3] = [&[0, 2], &[1, SILENCE], &[2, 1, 0]];
     let targets = [arc(shape, 0.0), arc(shape, 0.5), arc(shape, -0.4)];
     let mut pass = Pass::new();
     pass.load(shape, 3, |b| (phrases[b], Some(&targets[b][..])));
@@ -52,6 +53,33 @@ fn gradients_match_finite_differences() {
     }
     assert!(worst < 2e-2, "worst relative gradient error {worst}");
     assert!(analytic.iter().all(|g| g.is_finite()) && analytic.iter().any(|&g| g != 0.0));
+}
+
+#[test]
+fn a_silent_step_runs_the_cell_on_where_a_late_start_does_not() {
+    let shape = Shape {
+        hidden: 4,
+        joints: 2,
+        steps: 3,
+    };
+    let m = model(shape, 2);
+    let run = |phrase: &[u16]| {
+        let mut pass = Pass::new();
+        pass.load(shape, 2, |b| {
+            if b == 0 {
+                (phrase, None)
+            } else {
+                (&[0, 1][..], None)
+            }
+        });
+        pass.forward(&m);
+        let mut out = vec![0.0; shape.steps * shape.joints];
+        pass.generated(0, &mut out);
+        out
+    };
+    let (late, silent, alone) = (run(&[1]), run(&[SILENCE, 1]), run(&[1]));
+    assert_eq!(late, alone, "deterministic");
+    assert_ne!(late, silent);
 }
 
 #[test]

@@ -11,7 +11,7 @@ pub use trial::{
 };
 
 use crate::lexicon::{Dictionary, Gesture, WordId, WordKind};
-use crate::lstm::{Adam, Pass, Seq2Seq, Shape};
+use crate::lstm::{Adam, Pass, SILENCE, Seq2Seq, Shape};
 use crate::rng::AgentRng;
 use serde::{Deserialize, Serialize};
 use smallvec::SmallVec;
@@ -137,6 +137,44 @@ impl VerbLearner {
         })
     }
 
+    /// `phrase` as the model's inputs: known words only, each in its slot when the phrase is
+    /// shorter than the labels heard, [`SILENCE`] in the empty slots (see [`Self::generate`]).
+    fn heard(&self, phrase: &Phrase) -> SmallVec<[u16; 3]> {
+        let known: SmallVec<[u16; 3]> = phrase
+            .iter()
+            .filter_map(|w| self.inputs.iter().position(|i| i == w))
+            .map(|i| i as u16)
+            .collect();
+        let slots = self
+            .demonstrations
+            .iter()
+            .map(|d| d.inputs.len())
+            .max()
+            .unwrap_or(0);
+        if known.is_empty() || known.len() >= slots {
+            return known;
+        }
+        let mut slotted: SmallVec<[u16; 3]> = SmallVec::from_elem(SILENCE, slots);
+        for &w in &known {
+            slotted[self.slot_of(w, slots)] = w;
+        }
+        slotted
+    }
+
+    /// The position among `slots` where input `word` most often stood in the labels heard
+    /// (the earliest among equals).
+    fn slot_of(&self, word: u16, slots: usize) -> usize {
+        let mut counts: SmallVec<[u32; 3]> = SmallVec::from_elem(0, slots);
+        for d in &self.demonstrations {
+            for (at, &w) in d.inputs.iter().enumerate() {
+                if w == word && at < slots {
+                    counts[at] += 1;
+                }
+            }
+        }
+        (0..slots).rev().max_by_key(|&at| counts[at]).unwrap_or(0)
+    }
+
     /// Whether hearing the last label calls for training now, under `training`.
     pub fn due(&self, training: Training) -> bool {
         match training {
@@ -170,19 +208,13 @@ impl VerbLearner {
     }
 
     /// Runs the model on `phrases` as one batch; words never heard are not understood and
-    /// are dropped. A phrase left with no word gets no trajectory. Read the results with
-    /// [`Pass::generated`], batch index = position among the phrases that had a known word,
-    /// which this returns.
+    /// are dropped. A phrase shorter than the labels heard puts each word in the slot where
+    /// labels had it (its most frequent position) and leaves the other slots silent: "cup"
+    /// alone is heard as "(silence) cup". A phrase left with no word gets no trajectory.
+    /// Read the results with [`Pass::generated`], batch index = position among the phrases
+    /// that had a known word, which this returns.
     pub fn generate(&self, phrases: &[Phrase], pass: &mut Pass) -> Vec<Option<usize>> {
-        let inputs: Vec<SmallVec<[u16; 3]>> = phrases
-            .iter()
-            .map(|p| {
-                p.iter()
-                    .filter_map(|w| self.inputs.iter().position(|i| i == w))
-                    .map(|i| i as u16)
-                    .collect()
-            })
-            .collect();
+        let inputs: Vec<SmallVec<[u16; 3]>> = phrases.iter().map(|p| self.heard(p)).collect();
         let mut next = 0;
         let slots: Vec<Option<usize>> = inputs
             .iter()
@@ -238,6 +270,19 @@ mod tests {
         ];
         assert_eq!(l.generate(&phrases, &mut pass), [Some(0), None, Some(1)]);
         assert_eq!(pass.batch(), 2);
+    }
+
+    #[test]
+    fn a_word_alone_is_heard_in_its_slot_with_silence_around_it() {
+        let mut l = learner();
+        l.hear(&[10, 20], Gesture::Take, 0, 5);
+        l.hear(&[11, 20], Gesture::Give, 0, 9);
+        let heard = |words: &[WordId]| l.heard(&words.iter().copied().collect());
+        // Inputs: 10 -> 0, 20 -> 1, 11 -> 2.
+        assert_eq!(heard(&[20]).as_slice(), [SILENCE, 1]);
+        assert_eq!(heard(&[11]).as_slice(), [2, SILENCE]);
+        assert_eq!(heard(&[11, 20]).as_slice(), [2, 1]);
+        assert_eq!(heard(&[99]).as_slice(), [] as [u16; 0]);
     }
 
     #[test]
