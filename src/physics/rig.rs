@@ -370,7 +370,7 @@ fn set_held(world: &mut PhysicsWorld, handle: RigidBodyHandle, held: bool) {
     }
 }
 
-/// The fixed slab of `table` (root frame; the root at `origin`), 1 cm thick.
+/// The fixed slab of `table` (root frame; the root at `origin`), 2 cm thick.
 fn slab(table: &Table, origin: Vec3) -> ColliderBuilder {
     let thickness = 0.01;
     let (lo, hi) = (table.lo.as_vec2(), table.hi.as_vec2());
