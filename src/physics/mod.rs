@@ -93,7 +93,7 @@ impl Lab {
     }
 
     /// Sets scene `scene`'s motor targets to `pose` (the arm's movable joints in order, then
-    /// the gripper, as in a [`Trajectory`](crate::motion::Trajectory) row).
+    /// the gripper, as in a [`Trajectory`] row).
     pub fn drive(&mut self, scene: usize, pose: &[f64]) {
         self.rigs[scene].drive(&mut self.world, pose, &self.dynamics);
     }
