@@ -22,12 +22,12 @@ fn world_state_after_100_iterations_of_paper_motor() {
         tick.run(&mut world);
     }
     let state = snapshot(&mut world);
-    // RobotState captures 20 components; the robot's 21st, its Needs list, follows from NeedOf.
+    // RobotState captures 19 components; the robot's 20th, its Needs list, follows from NeedOf.
     // A component added to robots must be added to the state too.
     let components = world.inspect_entity(robots[0]).unwrap().count();
     assert_eq!(
         components,
-        20 + 1,
+        19 + 1,
         "a robot component is missing from the snapshot"
     );
     assert_eq!(

@@ -1,7 +1,7 @@
 //! Validation of a parsed [`Scenario`] into the [`Setup`] that worlds are built from.
 
 use super::locate::Step::{self, Field, Index};
-use super::setup::{CaregiverParams, ConditionSetup, ObjectSetup, PlaceSetup, Setup};
+use super::setup::{CaregiverParams, ConditionSetup, ObjectSetup, PlaceSetup, Setup, Sight};
 use super::{Pairing, Presence, Scenario};
 use crate::caregiver::{Phrasebook, PresenceChange, PresenceSchedule};
 use crate::expression::{Feeling, antennas};
@@ -528,7 +528,6 @@ pub(super) fn compile(s: &Scenario, scenario_path: &Path) -> Result<Setup, Probl
                 .iter()
                 .position(|n| n == &o.affords)
                 .unwrap_or_default() as u8,
-            features: o.features.clone(),
             position: Vec3::from(o.position),
         })
         .collect::<Vec<_>>();
@@ -616,6 +615,10 @@ pub(super) fn compile(s: &Scenario, scenario_path: &Path) -> Result<Setup, Probl
         proto_words,
         verbs,
         objects,
+        sight: Sight {
+            stride: s.objects.first().map_or(0, |o| o.features.len()),
+            features: s.objects.iter().flat_map(|o| o.features.clone()).collect(),
+        },
         population: pop.clone(),
         robot: r.clone(),
         places,

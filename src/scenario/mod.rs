@@ -8,7 +8,7 @@ pub mod locate;
 mod setup;
 pub mod sweep;
 
-pub use setup::{CaregiverParams, ConditionSetup, ObjectSetup, PlaceSetup, Setup};
+pub use setup::{CaregiverParams, ConditionSetup, ObjectSetup, PlaceSetup, Setup, Sight};
 
 use crate::error::{Diagnostics, Located};
 use crate::lexicon::Gesture;

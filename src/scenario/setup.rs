@@ -39,6 +39,8 @@ pub struct Setup {
     pub verbs: [WordId; 4],
     /// The objects, by index.
     pub objects: Vec<ObjectSetup>,
+    /// What robots see of the objects: their visual features, the same for every robot.
+    pub sight: Sight,
     /// Agents per repetition, their pairing, the caregivers' capacity and memory, the table.
     pub population: Population,
     /// Robot parameters, as the scenario gives them.
@@ -115,10 +117,30 @@ pub struct ObjectSetup {
     pub name: WordId,
     /// Index of the need it satisfies.
     pub affords: u8,
-    /// Visual features.
-    pub features: Vec<f32>,
     /// Its home: where it stands at the start, robot's frame, metres.
     pub position: Vec3,
+}
+
+/// Every object's visual features, object-major (`stride` each), in object-index order.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct Sight {
+    /// Features per object (>= 1).
+    pub stride: usize,
+    /// The features.
+    pub features: Vec<f32>,
+}
+
+impl Sight {
+    /// The features of object `object`.
+    pub fn of(&self, object: u8) -> &[f32] {
+        let start = usize::from(object) * self.stride;
+        &self.features[start..start + self.stride]
+    }
+
+    /// Every object's features, in object-index order.
+    pub fn objects(&self) -> impl Iterator<Item = &[f32]> {
+        self.features.chunks_exact(self.stride.max(1))
+    }
 }
 
 /// Caregiver parameters.

@@ -6,7 +6,7 @@ use crate::placement::Place;
 use crate::robot::{Act, Arm, aim, context_of};
 use crate::world::{
     Affordance, Attempt, Body, History, Intent, Memory, Motivation, Percept, Repertoire, Rules,
-    Sight, Stream, Surroundings, Threading, Whereabouts, Workspace,
+    Stream, Surroundings, Threading, Whereabouts, Workspace,
 };
 use bevy_ecs::prelude::*;
 use rand::RngExt;
@@ -21,7 +21,6 @@ pub fn decide(
         &Motivation,
         &Percept,
         &Body,
-        &Sight,
         &Repertoire,
         &Affordance,
         &mut Memory,
@@ -39,7 +38,6 @@ pub fn decide(
         motivation,
         percept,
         body,
-        sight,
         repertoire,
         affordance,
         mut memory,
@@ -75,7 +73,7 @@ pub fn decide(
                 match aim(
                     &affordance.0,
                     need,
-                    sight.objects(),
+                    setup.sight.objects(),
                     percept.on_table & body.seen,
                     rng,
                 ) {

@@ -5,7 +5,7 @@ use crate::lexicon::WordKind;
 use crate::robot::{Act, acquire, credit_name};
 use crate::world::{
     Affordance, Affords, Attempt, Exchange, Feedback, History, Intent, Lexicon, Memory, Motivation,
-    Naming, Repertoire, Rules, Sight, Step, Surroundings, Threading, Waits,
+    Naming, Repertoire, Rules, Step, Surroundings, Threading, Waits,
 };
 use bevy_ecs::prelude::*;
 
@@ -73,7 +73,6 @@ pub fn learn(
         &Intent,
         &Exchange,
         &Feedback,
-        &Sight,
         &mut Memory,
         &mut Repertoire,
         &mut Lexicon,
@@ -83,12 +82,12 @@ pub fn learn(
 ) {
     let setup = &rules.setup;
     let params = &setup.robot;
+    let sight = &setup.sight;
     each!(threading, robots, |(
         motivation,
         intent,
         exchange,
         feedback,
-        sight,
         mut memory,
         mut repertoire,
         mut lexicon,

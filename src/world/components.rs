@@ -150,29 +150,6 @@ pub struct Percept {
     pub revision: u64,
 }
 
-/// What the robot sees of the objects on its table: their visual features, object-major
-/// (`stride` features each), refreshed with `Percept::revision`.
-#[derive(Component, Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct Sight {
-    /// Features per object.
-    pub stride: usize,
-    /// Every object's features, in object-index order.
-    pub features: SmallVec<[f32; 64]>,
-}
-
-impl Sight {
-    /// The features of object `object`.
-    pub fn of(&self, object: u8) -> &[f32] {
-        let start = usize::from(object) * self.stride;
-        &self.features[start..start + self.stride]
-    }
-
-    /// Every object's features, in object-index order.
-    pub fn objects(&self) -> impl Iterator<Item = &[f32]> {
-        self.features.chunks_exact(self.stride.max(1))
-    }
-}
-
 /// The robot's bandit memory: a Q-row per context, a column per arm.
 #[derive(Component, Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Memory(pub ContextualBandit);

@@ -19,7 +19,6 @@ pub struct RobotState {
     pub surroundings: Surroundings,
     pub cared_by: CaredBy,
     pub percept: Percept,
-    pub sight: Sight,
     pub memory: Memory,
     pub repertoire: Repertoire,
     pub lexicon: Lexicon,
@@ -107,7 +106,6 @@ pub fn snapshot(world: &mut World) -> WorldState {
                 &Surroundings,
                 &CaredBy,
                 &Percept,
-                &Sight,
             ),
             (&Memory, &Repertoire, &Lexicon, &Affordance, &Naming),
             (
@@ -131,7 +129,6 @@ pub fn snapshot(world: &mut World) -> WorldState {
             surroundings: a.5.clone(),
             cared_by: *a.6,
             percept: *a.7,
-            sight: a.8.clone(),
             memory: b.0.clone(),
             repertoire: b.1.clone(),
             lexicon: b.2.clone(),

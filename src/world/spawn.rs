@@ -64,7 +64,7 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                             index: i as u8,
                         },
                         ObjectName(o.name),
-                        Features(o.features.clone()),
+                        Features(setup.sight.of(i as u8).to_vec()),
                         Affords(o.affords),
                         Whereabouts(Place::Known(i as u8)),
                         InUse::default(),
@@ -123,7 +123,7 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
     // Room for every noun, so that acquiring one never reallocates.
     let mut repertoire = Arms::with_capacity(capacity);
     repertoire.extend_from_slice(&arms);
-    let features = setup.objects[0].features.len();
+    let features = setup.sight.stride;
     let words = setup.dictionary.len();
     // Proto-words and nouns are interned first, so the naming outputs are word ids 0..utterable.
     let utterable = setup.proto_words.len() + setup.objects.len();
@@ -161,7 +161,6 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                             within_reach: 0,
                             revision: u64::MAX,
                         },
-                        Sight::default(),
                     ),
                     (
                         Memory(memory.clone()),
