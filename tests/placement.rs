@@ -189,3 +189,51 @@ fn in_dynamic_physics_objects_are_where_the_scene_left_them() {
     }
     assert!(takes >= 3, "{takes} takes");
 }
+
+#[test]
+fn on_a_table_shared_by_two_robots_objects_stay_at_home_in_both_scenes() {
+    let src = std::fs::read_to_string("scenarios/paper_motor.ron")
+        .unwrap()
+        .replace(
+            "population: Population(robots: 1, caregivers: 1),",
+            "population: Population(robots: 2, caregivers: 1, in_use_steps: 3),",
+        )
+        .replace(
+            "initially_present: true,\n            presence: [Leave(at: 71)],",
+            "initially_present: false,\n            presence: [],",
+        )
+        .replace("physics: kinematic,", "physics: dynamic,");
+    let setup = scenario::parse(Path::new("scenarios/shared.ron"), &src).expect("valid scenario");
+    assert!(!setup.objects_move());
+    let (setup, mut world) = world(setup);
+    let mut tick = schedule();
+    let mut takes = 0;
+    for _ in 0..60 {
+        tick.run(&mut world);
+        let state = snapshot(&mut world);
+        takes += state
+            .robots
+            .iter()
+            .filter(|r| r.attempt.taken.is_some())
+            .count();
+        assert!(
+            state
+                .objects
+                .iter()
+                .enumerate()
+                .all(|(o, s)| s.whereabouts.0 == Place::Known(o as u8))
+        );
+        let mut query = world.query::<&Workspace>();
+        for workspace in query.iter(&world) {
+            for o in 0..6 {
+                let home = setup.places[o].position.as_dvec3();
+                let off = workspace.lab.object(0, o).distance(home);
+                assert!(
+                    off < 0.02,
+                    "object {o} is {off} m from home in a robot's scene"
+                );
+            }
+        }
+    }
+    assert!(takes > 0, "the robots took something");
+}

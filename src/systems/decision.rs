@@ -110,6 +110,7 @@ pub fn act(
     )>,
 ) {
     let setup = &rules.setup;
+    let moves = setup.objects_move();
     each!(threading, robots, |(
         intent,
         percept,
@@ -146,6 +147,10 @@ pub fn act(
                 if let (true, Some(planned), Some(lab)) = (reached, planned, lab) {
                     lab.hold_out_hand(0, percept.caregiver_present);
                     reached = lab.carry_out(0, gesture, object, planned, &MotionScene::default());
+                    if !moves {
+                        // On a table shared by several robots, objects stay at home.
+                        lab.tidy(0);
+                    }
                 }
                 Attempt {
                     reached,
