@@ -84,8 +84,9 @@ pub fn place_objects(
     }
 }
 
-/// A caregiver who is there puts back home every object its robot moved; the robot, who
-/// remembers its table, judges them as at its first look.
+/// A caregiver who is there puts back home every object its robot moved (in dynamic physics,
+/// every object of the scene, exactly); the robot, who remembers its table, judges them as at
+/// its first look.
 pub fn tidy(
     rules: Res<Rules>,
     caregivers: Query<&Presence>,
@@ -103,7 +104,9 @@ pub fn tidy(
         return;
     }
     for (cared_by, surroundings, mut body, eyes, workspace) in &mut robots {
-        if body.away == 0 || !caregivers.get(cared_by.0).is_ok_and(|p| p.present) {
+        // In a rapier scene the caregiver also straightens what moved less than `MOVED`.
+        let scene = workspace.is_some();
+        if body.away == 0 && !scene || !caregivers.get(cared_by.0).is_ok_and(|p| p.present) {
             continue;
         }
         for (i, &entity) in surroundings.0.iter().enumerate() {
