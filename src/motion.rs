@@ -6,6 +6,7 @@
 
 use crate::kinematics::{Body, BodyError, Chain, Ik, Unreachable};
 use crate::lexicon::Gesture;
+use crate::placement::Table;
 use glam::DVec3;
 use serde::Serialize;
 
@@ -82,6 +83,12 @@ impl Scene {
     /// Where a take brings an object from `from`: back toward the body in its lane.
     pub fn brought(&self, from: DVec3) -> DVec3 {
         DVec3::new(self.body_point.x, from.y, self.body_point.z)
+    }
+
+    /// The table under objects of half size `half` at `homes`, reaching under the body point
+    /// and the caregiver's hand, so that what a take brings or a lone give lets go lands on it.
+    pub fn table(&self, homes: &[DVec3], half: f64) -> Option<Table> {
+        Table::new(homes, &[self.body_point, self.caregiver_hand], half)
     }
 }
 

@@ -2,7 +2,7 @@
 //! caregiver who is there puts things back.
 
 use bevy_ecs::world::World;
-use glam::{DVec3, Vec3};
+use glam::Vec3;
 use motorlex::lexicon::Gesture;
 use motorlex::placement::Place;
 use motorlex::robot::Act;
@@ -27,13 +27,6 @@ fn away(physics: &str, back: Option<u32>) -> Setup {
 /// Where object `object` of `state` stands.
 fn place(state: &WorldState, object: usize) -> Place {
     state.objects[object].whereabouts.0
-}
-
-fn position(setup: &Setup, place: Place) -> DVec3 {
-    match place {
-        Place::Known(p) => setup.places[usize::from(p)].position.as_dvec3(),
-        Place::Free(at) => Vec3::from(at).as_dvec3(),
-    }
 }
 
 fn world(setup: Setup) -> (Arc<Setup>, World) {
@@ -161,7 +154,7 @@ fn in_dynamic_physics_objects_are_where_the_scene_left_them() {
         let mut query = world.query::<&Workspace>();
         let lab = &query.single(&world).unwrap().lab;
         for o in 0..6 {
-            let recorded = position(&setup, place(&state, o));
+            let recorded = setup.position(place(&state, o));
             let off = recorded.distance(lab.object(0, o));
             assert!(
                 off < 0.021,
@@ -170,8 +163,8 @@ fn in_dynamic_physics_objects_are_where_the_scene_left_them() {
         }
         if let Some(object) = state.robots[0].attempt.taken {
             let object = usize::from(object);
-            let at = position(&setup, place(&state, object));
-            let from = position(&setup, place(&before, object));
+            let at = setup.position(place(&state, object));
+            let from = setup.position(place(&before, object));
             let scene = motorlex::motion::Scene::default();
             let down = motorlex::placement::rest(
                 setup.table.as_ref(),

@@ -200,11 +200,7 @@ impl Rig {
                 body
             })
             .collect();
-        if let Some(table) = Table::new(
-            objects,
-            &[scene.body_point, scene.caregiver_hand],
-            dynamics.object_half_size,
-        ) {
+        if let Some(table) = scene.table(objects, dynamics.object_half_size) {
             world.colliders.insert(slab(&table, origin));
         }
         // The floor under the robot's root, and the caregiver's hand: a plate under where a

@@ -2,7 +2,7 @@ use super::*;
 use crate::kinematics::Body;
 use crate::lexicon::Gesture;
 use crate::motion::{Arm, Scene, plan};
-use crate::placement::{Table, rest};
+use crate::placement::rest;
 
 fn reachy() -> (Body, Arm) {
     let text = include_str!("../../assets/reachy_arm.urdf");
@@ -98,7 +98,7 @@ fn a_taken_object_let_go_falls_onto_the_table_in_front_of_the_body() {
     assert_eq!(lab.held(0), None);
     let scene = Scene::default();
     let half = Dynamics::default().object_half_size;
-    let table = Table::new(&OBJECTS, &[scene.body_point, scene.caregiver_hand], half);
+    let table = scene.table(&OBJECTS, half);
     let rest = rest(table.as_ref(), scene.brought(OBJECTS[0]), half);
     let off = lab.object(0, 0).distance(rest);
     assert!(off < 0.02, "{off} m from where it falls straight down to");
@@ -135,11 +135,9 @@ fn with_no_hand_held_out_a_given_object_falls_to_the_table() {
         at.truncate().distance(hand.truncate()) < 0.1,
         "under the hand: {at}"
     );
-    let table = Table::new(&OBJECTS, &[scene.body_point, scene.caregiver_hand], 0.025).unwrap();
-    assert!(
-        (at.z - table.top - 0.025).abs() < 0.01,
-        "on the table: {at}"
-    );
+    let half = Dynamics::default().object_half_size;
+    let table = scene.table(&OBJECTS, half).unwrap();
+    assert!((at.z - table.top - half).abs() < 0.01, "on the table: {at}");
 }
 
 #[test]

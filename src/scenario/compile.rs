@@ -8,7 +8,7 @@ use crate::expression::{Feeling, antennas};
 use crate::kinematics::{Body, BodyError, Ik};
 use crate::lexicon::{Dictionary, Gesture, WordKind};
 use crate::motion::{Arm, Scene as MotionScene, Trajectory, plan};
-use crate::placement::{Table, rest};
+use crate::placement::rest;
 use crate::rng::name_key;
 use crate::stereo::{ReachByEye, StereoRig, looking_at};
 use glam::{DVec3, Vec3};
@@ -536,7 +536,7 @@ pub(super) fn compile(s: &Scenario, scenario_path: &Path) -> Result<Setup, Probl
     let scene = MotionScene::default();
     let half = r.dynamics.object_half_size;
     let homes: Vec<DVec3> = objects.iter().map(|o| o.position.as_dvec3()).collect();
-    let table = Table::new(&homes, &[scene.body_point, scene.caregiver_hand], half);
+    let table = scene.table(&homes, half);
     let mut spots = homes.clone();
     let given = spot(&mut spots, rest(table.as_ref(), scene.caregiver_hand, half));
     let mut taken_to = Vec::new();

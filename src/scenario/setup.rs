@@ -8,9 +8,9 @@ use crate::kinematics::Body;
 use crate::lexicon::{Dictionary, Gesture, WordId};
 use crate::motion::Arm;
 use crate::motion::Trajectory;
-use crate::placement::Table;
+use crate::placement::{Place, Table};
 use crate::stereo::ReachByEye;
-use glam::Vec3;
+use glam::{DVec3, Vec3};
 use serde::Serialize;
 use std::sync::Arc;
 
@@ -82,6 +82,14 @@ impl Setup {
     /// The index in `gestures` and `targets` of `gesture` made to place `place`.
     pub fn plan_index(&self, gesture: Gesture, place: usize) -> usize {
         gesture as usize * self.places.len() + place
+    }
+
+    /// Where an object at `place` stands, root frame, metres.
+    pub fn position(&self, place: Place) -> DVec3 {
+        match place {
+            Place::Known(p) => self.places[usize::from(p)].position.as_dvec3(),
+            Place::Free(at) => Vec3::from(at).as_dvec3(),
+        }
     }
 
     /// `gesture` planned to place `place` (an object's home when `place` is its index).

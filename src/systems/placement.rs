@@ -12,7 +12,7 @@ use crate::world::{
     Workspace,
 };
 use bevy_ecs::prelude::*;
-use glam::{DVec3, Vec3};
+use glam::DVec3;
 
 /// How far an object must be from where it stood to count as moved, and how near one of the
 /// scenario's places to count as there, metres.
@@ -52,7 +52,7 @@ pub fn place_objects(
                     continue;
                 };
                 let at = workspace.lab.object(0, i);
-                if at.distance(position(setup, whereabouts.0)) > MOVED {
+                if at.distance(setup.position(whereabouts.0)) > MOVED {
                     whereabouts.0 = settled(setup, at);
                     // A caregiver who is there puts it back before the robot acts again.
                     let plans = &mut workspace.plans[i];
@@ -130,14 +130,6 @@ pub fn tidy(
     }
 }
 
-/// Where an object at `place` stands, root frame, metres.
-fn position(setup: &Setup, place: Place) -> DVec3 {
-    match place {
-        Place::Known(p) => setup.places[usize::from(p)].position.as_dvec3(),
-        Place::Free(at) => Vec3::from(at).as_dvec3(),
-    }
-}
-
 /// The place an object resting at `at` is at: the scenario's nearest place if it is within
 /// `MOVED` of one, otherwise free.
 fn settled(setup: &Setup, at: DVec3) -> Place {
@@ -165,7 +157,7 @@ fn look(
     object: usize,
     place: Place,
 ) {
-    let at = position(setup, place);
+    let at = setup.position(place);
     let (seen, reachable) = match place {
         Place::Known(p) => {
             let known = &setup.places[usize::from(p)];
