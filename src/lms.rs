@@ -4,8 +4,9 @@
 use serde::{Deserialize, Serialize};
 use smallvec::SmallVec;
 
-/// Outputs are stored in lanes of this many, so that every update is a run of full lanes.
-const LANES: usize = 8;
+/// Outputs are stored in lanes of this many, so that every update is a run of full lanes; a
+/// [`Batch`] scores this many samples at once.
+pub const LANES: usize = 8;
 
 /// A single-layer linear network from `inputs` features to `outputs` scores.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -49,33 +50,43 @@ impl Lms {
             .sum()
     }
 
+    /// The scores ŷ_j of output `j` for block `block` of `batch`: sample `block * LANES + k`
+    /// in lane k (0 past the last sample); each equal to [`Lms::score`] of that sample.
+    pub fn scores(&self, batch: &Batch, block: usize, j: usize) -> [f32; LANES] {
+        let lanes = &batch.lanes[block * batch.inputs..][..batch.inputs];
+        let mut scores = [-0.0f32; LANES];
+        for (x, row) in lanes.iter().zip(self.weights.chunks_exact(self.stride)) {
+            let w = row[j];
+            for (s, x) in scores.iter_mut().zip(x) {
+                *s += w * x;
+            }
+        }
+        scores
+    }
+
     /// One LMS step towards a target that is 1 on the outputs in `hot` and 0 elsewhere.
     ///
     /// Works lane by lane so that the sums for different outputs proceed side by side.
     pub fn train_hot(&mut self, x: &[f32], hot: &[usize]) {
-        let (inputs, stride) = (self.inputs, self.stride);
+        let (inputs, stride, rate) = (self.inputs, self.stride, self.rate);
         let x = &x[..inputs];
-        for start in (0..stride).step_by(LANES) {
-            let lane = |w: &[f32], i: usize| -> [f32; LANES] {
-                w[i * stride + start..][..LANES]
-                    .try_into()
-                    .expect("whole lanes")
-            };
+        let weights = &mut self.weights[..inputs * stride];
+        for lane in 0..stride / LANES {
             let mut step = [0.0f32; LANES];
-            for (i, &xi) in x.iter().enumerate() {
-                let w = lane(&self.weights, i);
+            for (row, &xi) in weights.chunks_exact(stride).zip(x) {
+                let w = &row.as_chunks::<LANES>().0[lane];
                 for k in 0..LANES {
                     step[k] += w[k] * xi;
                 }
             }
             for s in &mut step {
-                *s *= -self.rate;
+                *s *= -rate;
             }
-            for &j in hot.iter().filter(|&&j| (start..start + LANES).contains(&j)) {
-                step[j - start] += self.rate;
+            for &j in hot.iter().filter(|&&j| j / LANES == lane) {
+                step[j % LANES] += rate;
             }
-            for (i, &xi) in x.iter().enumerate() {
-                let w = &mut self.weights[i * stride + start..][..LANES];
+            for (row, &xi) in weights.chunks_exact_mut(stride).zip(x) {
+                let w = &mut row.as_chunks_mut::<LANES>().0[lane];
                 for k in 0..LANES {
                     w[k] += step[k] * xi;
                 }
@@ -97,6 +108,49 @@ impl Lms {
                 _ => Some((j, s)),
             })
             .map(|(j, _)| j)
+    }
+}
+
+/// Many samples' inputs, input-major in blocks of [`LANES`] samples, so that one output's
+/// weights score a whole block at once ([`Lms::scores`]).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Batch {
+    samples: usize,
+    inputs: usize,
+    /// `lanes[block * inputs + i][k]` is input i of sample `block * LANES + k`, 0 past the
+    /// last sample.
+    lanes: Vec<[f32; LANES]>,
+}
+
+impl Batch {
+    /// The batch of `samples`, each `inputs` wide (shorter ones padded with 0).
+    pub fn new<'a>(inputs: usize, samples: impl IntoIterator<Item = &'a [f32]>) -> Self {
+        let mut batch = Self {
+            samples: 0,
+            inputs,
+            lanes: Vec::new(),
+        };
+        for sample in samples {
+            let (block, k) = (batch.samples / LANES, batch.samples % LANES);
+            if k == 0 {
+                batch.lanes.resize((block + 1) * inputs, [0.0; LANES]);
+            }
+            for (lane, &x) in batch.lanes[block * inputs..].iter_mut().zip(sample) {
+                lane[k] = x;
+            }
+            batch.samples += 1;
+        }
+        batch
+    }
+
+    /// Number of samples.
+    pub fn samples(&self) -> usize {
+        self.samples
+    }
+
+    /// Number of blocks of [`LANES`] samples.
+    pub fn blocks(&self) -> usize {
+        self.samples.div_ceil(LANES)
     }
 }
 
@@ -138,6 +192,30 @@ mod tests {
         let x = [1.0, 0.5];
         assert!((net.score(&x, 0) - 1.0).abs() < 1e-3 && (net.score(&x, 2) - 1.0).abs() < 1e-3);
         assert!(net.score(&x, 1).abs() < 1e-3);
+    }
+
+    #[test]
+    fn a_batch_scores_each_sample_as_score_does() {
+        let mut net = Lms::new(3, 2, 0.3);
+        let samples: Vec<[f32; 3]> = (0..11)
+            .map(|i| [1.0, i as f32 * 0.1, 1.0 - i as f32 * 0.07])
+            .collect();
+        for (i, x) in samples.iter().enumerate() {
+            net.train_one_hot(x, i % 2);
+        }
+        let batch = Batch::new(3, samples.iter().map(|x| &x[..]));
+        assert_eq!((batch.samples(), batch.blocks()), (11, 2));
+        for j in 0..2 {
+            for block in 0..batch.blocks() {
+                let scores = net.scores(&batch, block, j);
+                for (k, &s) in scores.iter().enumerate() {
+                    match samples.get(block * LANES + k) {
+                        Some(x) => assert_eq!(s.to_bits(), net.score(x, j).to_bits()),
+                        None => assert_eq!(s, 0.0, "past the last sample"),
+                    }
+                }
+            }
+        }
     }
 
     #[test]

@@ -4,7 +4,7 @@
 
 use crate::bandit::{Context, ContextualBandit};
 use crate::lexicon::{Gesture, WordId, WordSet};
-use crate::lms::Lms;
+use crate::lms::{Batch, LANES, Lms};
 use rand::{Rng, RngExt};
 use serde::{Deserialize, Serialize};
 use smallvec::SmallVec;
@@ -57,31 +57,36 @@ pub fn context_of(
 }
 
 /// The object a gesture is aimed at: among the objects on the table (bit i of `on_table`; all
-/// of them when none is), the one whose features the affordance perceptron scores highest for
-/// `need`, random among ties (reservoir sampling, so no buffer is needed).
-pub fn aim<'a, R: Rng + ?Sized>(
+/// of them when none is), the one whose features (`objects`, one sample each) the affordance
+/// perceptron scores highest for `need`, random among ties (reservoir sampling, so no buffer
+/// is needed).
+pub fn aim<R: Rng + ?Sized>(
     affordance: &Lms,
     need: u8,
-    objects: impl Iterator<Item = &'a [f32]>,
+    objects: &Batch,
     on_table: u64,
     rng: &mut R,
 ) -> Option<u8> {
     let mut best: Option<(u8, f32)> = None;
     let mut ties = 0u32;
     let seen = |i: usize| on_table == 0 || i >= 64 || on_table & (1 << i) != 0;
-    for (i, features) in objects.enumerate().filter(|&(i, _)| seen(i)) {
-        let score = affordance.score(features, usize::from(need));
-        match best {
-            Some((_, b)) if score < b => {}
-            Some((_, b)) if score == b => {
-                ties += 1;
-                if rng.random_range(0..ties) == 0 {
-                    best = Some((i as u8, score));
+    for block in 0..objects.blocks() {
+        let scores = affordance.scores(objects, block, usize::from(need));
+        let first = block * LANES;
+        let count = (objects.samples() - first).min(LANES);
+        for (i, &score) in (first..).zip(&scores[..count]).filter(|&(i, _)| seen(i)) {
+            match best {
+                Some((_, b)) if score < b => {}
+                Some((_, b)) if score == b => {
+                    ties += 1;
+                    if rng.random_range(0..ties) == 0 {
+                        best = Some((i as u8, score));
+                    }
                 }
-            }
-            _ => {
-                best = Some((i as u8, score));
-                ties = 1;
+                _ => {
+                    best = Some((i as u8, score));
+                    ties = 1;
+                }
             }
         }
     }
@@ -145,16 +150,14 @@ mod tests {
         for _ in 0..50 {
             net.train_one_hot(&objects[1], 0);
         }
+        let batch = Batch::new(2, objects.iter().map(|o| &o[..]));
         let mut rng = stream(1, 0, 0, Role::Robot, 0);
         for _ in 0..10 {
-            assert_eq!(
-                aim(&net, 0, objects.iter().map(|o| &o[..]), 0b11, &mut rng),
-                Some(1)
-            );
+            assert_eq!(aim(&net, 0, &batch, 0b11, &mut rng), Some(1));
         }
         let fresh = Lms::new(2, 2, 0.5);
         let picks: Vec<_> = (0..40)
-            .map(|_| aim(&fresh, 0, objects.iter().map(|o| &o[..]), 0b11, &mut rng).unwrap())
+            .map(|_| aim(&fresh, 0, &batch, 0b11, &mut rng).unwrap())
             .collect();
         assert!(
             picks.contains(&0) && picks.contains(&1),
@@ -170,15 +173,15 @@ mod tests {
             net.train_one_hot(&objects[0], 0);
         }
         let mut rng = stream(1, 0, 0, Role::Robot, 0);
-        let all = || objects.iter().map(|o| &o[..]);
-        assert_eq!(aim(&net, 0, all(), 0b11, &mut rng), Some(0));
+        let all = Batch::new(2, objects.iter().map(|o| &o[..]));
+        assert_eq!(aim(&net, 0, &all, 0b11, &mut rng), Some(0));
         assert_eq!(
-            aim(&net, 0, all(), 0b10, &mut rng),
+            aim(&net, 0, &all, 0b10, &mut rng),
             Some(1),
             "the best is gone"
         );
         assert_eq!(
-            aim(&net, 0, all(), 0, &mut rng),
+            aim(&net, 0, &all, 0, &mut rng),
             Some(0),
             "nothing on the table: all count"
         );

@@ -615,10 +615,10 @@ pub(super) fn compile(s: &Scenario, scenario_path: &Path) -> Result<Setup, Probl
         proto_words,
         verbs,
         objects,
-        sight: Sight {
-            stride: s.objects.first().map_or(0, |o| o.features.len()),
-            features: s.objects.iter().flat_map(|o| o.features.clone()).collect(),
-        },
+        sight: Sight::new(
+            s.objects.first().map_or(0, |o| o.features.len()),
+            s.objects.iter().flat_map(|o| o.features.clone()).collect(),
+        ),
         population: pop.clone(),
         robot: r.clone(),
         places,

@@ -6,6 +6,7 @@ use crate::caregiver::{Phrasebook, PresenceSchedule};
 use crate::expression::Feeling;
 use crate::kinematics::Body;
 use crate::lexicon::{Dictionary, Gesture, WordId};
+use crate::lms::Batch;
 use crate::motion::Arm;
 use crate::motion::Trajectory;
 use crate::placement::{Place, Table};
@@ -136,18 +137,26 @@ pub struct Sight {
     pub stride: usize,
     /// The features.
     pub features: Vec<f32>,
+    /// The same features as one batch, for scoring every object at once.
+    #[serde(skip)]
+    pub batch: Batch,
 }
 
 impl Sight {
+    /// The sight of objects with `stride` features each, object-major in `features`.
+    pub fn new(stride: usize, features: Vec<f32>) -> Self {
+        let batch = Batch::new(stride, features.chunks_exact(stride.max(1)));
+        Self {
+            stride,
+            features,
+            batch,
+        }
+    }
+
     /// The features of object `object`.
     pub fn of(&self, object: u8) -> &[f32] {
         let start = usize::from(object) * self.stride;
         &self.features[start..start + self.stride]
-    }
-
-    /// Every object's features, in object-index order.
-    pub fn objects(&self) -> impl Iterator<Item = &[f32]> {
-        self.features.chunks_exact(self.stride.max(1))
     }
 }
 

@@ -73,7 +73,7 @@ pub fn decide(
                 match aim(
                     &affordance.0,
                     need,
-                    setup.sight.objects(),
+                    &setup.sight.batch,
                     percept.on_table & body.seen,
                     rng,
                 ) {
