@@ -3,7 +3,9 @@
 //! `cargo bench --bench experiment`; the `world` group runs one world of N repetitions on one
 //! thread (per-core throughput), `run` the whole experiment on 1 and 2 threads, `population`
 //! one repetition of N robots and N/10 caregivers in one world (`population_100k.ron` scaled),
-//! on all cores: its throughput should not fall as N grows.
+//! on all cores: its throughput should not fall as N grows, but for one step where the robots'
+//! state (about 2.5 KB each) leaves the last-level cache, between 10^4 and 10^5; 2 x 10^5
+//! shows that the cost stays linear past it.
 
 use divan::Bencher;
 use divan::counter::ItemsCount;
@@ -43,7 +45,7 @@ static POPULATION: LazyLock<Setup> = LazyLock::new(|| {
 });
 
 /// One world of `robots` robots and `robots / 10` caregivers, 300 iterations each.
-#[divan::bench(args = [100, 1_000, 10_000, 100_000], sample_count = 3, sample_size = 1)]
+#[divan::bench(args = [100, 1_000, 10_000, 100_000, 200_000], sample_count = 3, sample_size = 1)]
 fn population(bencher: Bencher, robots: u32) {
     let mut setup = POPULATION.clone();
     setup.population.robots = robots;
