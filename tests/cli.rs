@@ -572,6 +572,29 @@ fn a_bad_sweep_field_is_located() {
         "{}",
         text(&out.stderr)
     );
+    for (values, message) in [
+        (
+            "values: [Shared, Sharde]",
+            "66:59: population.memory takes one of Shared, PerRobot, not Sharde",
+        ),
+        (
+            "values: [Shared, (1, 2)]",
+            "66:64: a sweep value is a number",
+        ),
+    ] {
+        let bad_name = bundled("scenarios/population_caregiver_load.ron").replace(
+            "field: \"population.robots_per_caregiver\", values: [1, 2, 5, 10, 20]",
+            &format!("field: \"population.memory\", {values}"),
+        );
+        std::fs::write(&path, bad_name).unwrap();
+        let out = motorlex(&["check", path.to_str().unwrap()]);
+        assert_eq!(out.status.code(), Some(2));
+        assert!(
+            text(&out.stderr).starts_with(&format!("{}:{message}", path.display())),
+            "{}",
+            text(&out.stderr)
+        );
+    }
 }
 
 #[test]

@@ -331,3 +331,57 @@ fn a_shared_caregiver_memory_is_a_convention_that_speeds_two_babbling_robots() {
         "shared memory converges at {shared}, separate ones at {separate}"
     );
 }
+
+#[test]
+fn the_memory_sweep_shows_scope_only_matters_once_a_caregiver_attends_several_robots() {
+    use motorlex::scenario::Value;
+    let points = scenario::load_plan(Path::new("scenarios/population_memory.ron")).unwrap();
+    assert_eq!(points.len(), 2 * 2 * 4);
+    let value = |p: &scenario::Point, field: &str| -> Value {
+        p.parameters
+            .iter()
+            .find(|(f, _)| f == field)
+            .map(|(_, v)| v.clone())
+            .unwrap()
+    };
+    let run = |names: bool, memory: &str, k: f64, reps: u32| -> Vec<experiment::RobotResult> {
+        let point = points
+            .iter()
+            .find(|p| {
+                value(p, "caregiver.names_objects") == Value::Flag(names)
+                    && value(p, "population.memory") == Value::Name(memory.into())
+                    && value(p, "population.robots_per_caregiver") == Value::Number(k)
+            })
+            .unwrap();
+        let setup = Arc::new(point.setup.clone());
+        let mut batches = experiment::run(&setup, reps, 2, &|_| ()).unwrap();
+        std::mem::take(&mut batches[0].robots)
+    };
+    // One robot per caregiver: a shared memory is that robot's own, robot for robot.
+    for names in [true, false] {
+        assert_eq!(run(names, "Shared", 1.0, 5), run(names, "PerRobot", 1.0, 5));
+    }
+    // Babbling only, twenty robots per caregiver (100 reps: 2,000 robots a side, so the
+    // difference, about 2.7 iterations, is several standard errors): the shared memory is a
+    // convention the robots find together, so their own convergence comes sooner on average.
+    let mean_convergence = |robots: &[experiment::RobotResult]| {
+        let window = points[0].setup.window as usize;
+        let times: Vec<f64> = robots
+            .iter()
+            .filter_map(|r| {
+                let rewards: Vec<f32> = r.steps.iter().map(|s| s.reward).collect();
+                let mut ma = Vec::new();
+                motorlex::stats::moving_average(&rewards, window, &mut ma);
+                motorlex::stats::convergence(&ma, 1, rewards.len())
+            })
+            .map(|t| t as f64)
+            .collect();
+        times.iter().sum::<f64>() / times.len() as f64
+    };
+    let shared = mean_convergence(&run(false, "Shared", 20.0, 100));
+    let separate = mean_convergence(&run(false, "PerRobot", 20.0, 100));
+    assert!(
+        shared + 1.5 < separate,
+        "shared {shared}, separate {separate}"
+    );
+}

@@ -1,7 +1,7 @@
 //! Writing a run's files: `curves.csv`, the figure, and `summary.json` last and atomically.
 
 use super::plot::reward_figure;
-use super::summary::{OrderedMap, Report};
+use super::summary::{Parameters, Report};
 use super::verb_plot::{paths_figure, words_figure};
 use crate::error::Error;
 use crate::experiment::Batch;
@@ -55,7 +55,7 @@ impl RunLog {
         }
         #[derive(Serialize)]
         struct Line<'a> {
-            parameters: OrderedMap,
+            parameters: Parameters,
             condition: &'a str,
             robots: Vec<Robot<'a>>,
         }
@@ -83,7 +83,7 @@ impl RunLog {
             })
             .collect();
         let line = Line {
-            parameters: OrderedMap(point.parameters.clone()),
+            parameters: Parameters(point.parameters.clone()),
             condition: &setup.conditions[condition].name,
             robots,
         };

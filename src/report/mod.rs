@@ -11,8 +11,8 @@ mod verbs;
 pub use files::{RunLog, prepare_output, write_outputs};
 pub use population::{Moments, PhaseSpread, PopulationSummary, Quantiles, RobotRow};
 pub use summary::{
-    ConditionSummary, Curves, Dist, OrderedMap, PhaseSummary, PointSummary, Report, Summary,
-    TestSummary, summarize, summarize_points,
+    ConditionSummary, Curves, Dist, OrderedMap, Parameters, PhaseSummary, PointSummary, Report,
+    Summary, TestSummary, summarize, summarize_points,
 };
 pub use text::human_summary;
 pub use verbs::{CommandSummary, Spread, VerbModelSummary, command_text, verb_summary};

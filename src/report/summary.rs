@@ -5,7 +5,7 @@ use super::verbs::{VerbModelSummary, verb_summary};
 use crate::experiment::{Batch, RobotResult};
 use crate::lexicon::Gesture;
 use crate::robot::Arm;
-use crate::scenario::Setup;
+use crate::scenario::{Setup, Value};
 use crate::stats::{convergence, mean_sd, welch};
 use serde::Serialize as DeriveSerialize;
 use serde::ser::{Serialize, Serializer};
@@ -15,6 +15,16 @@ use serde::ser::{Serialize, Serializer};
 pub struct OrderedMap(pub Vec<(String, f64)>);
 
 impl Serialize for OrderedMap {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_map(self.0.iter().map(|(k, v)| (k, v)))
+    }
+}
+
+/// A sweep point's parameter values, serialized as a JSON object in axis order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Parameters(pub Vec<(String, Value)>);
+
+impl Serialize for Parameters {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         s.collect_map(self.0.iter().map(|(k, v)| (k, v)))
     }
@@ -161,7 +171,7 @@ pub struct Summary {
 #[derive(Clone, Debug, PartialEq, DeriveSerialize)]
 pub struct PointSummary {
     /// The value of every swept field.
-    pub parameters: OrderedMap,
+    pub parameters: Parameters,
     /// One entry per condition, as in a run without a sweep.
     pub conditions: Vec<ConditionSummary>,
     /// Welch tests between every pair of conditions.
@@ -375,7 +385,7 @@ pub fn summarize(setup: &Setup, reps: u32, results: &[Batch]) -> Report {
 
 /// Summarizes a sweep: every point (its parameters and setup) with its results. Without
 /// parameters (no sweep) this is [`summarize`] of the one point.
-pub fn summarize_points(points: &[(&[(String, f64)], &Setup)], results: &[Vec<Batch>]) -> Report {
+pub fn summarize_points(points: &[(&[(String, Value)], &Setup)], results: &[Vec<Batch>]) -> Report {
     let empty = || Curves {
         names: Vec::new(),
         curves: Vec::new(),
@@ -412,7 +422,7 @@ pub fn summarize_points(points: &[(&[(String, f64)], &Setup)], results: &[Vec<Ba
             .robots
             .extend(point.robots.into_iter().map(|(n, rows)| (tag(&n), rows)));
         report.summary.points.push(PointSummary {
-            parameters: OrderedMap(parameters.to_vec()),
+            parameters: Parameters(parameters.to_vec()),
             conditions: point.summary.conditions,
             tests: point.summary.tests,
         });

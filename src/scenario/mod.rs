@@ -120,15 +120,40 @@ impl Default for TestPhase {
 pub struct Axis {
     /// The field, e.g. `population.capacity` (see [`sweep::FIELDS`]).
     pub field: String,
-    /// Its values, in order.
-    pub values: Vec<f64>,
+    /// Its values, in order: numbers, `true`/`false` or names, as the field takes.
+    pub values: Vec<Value>,
+}
+
+/// A value of a sweep axis.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(
+    untagged,
+    expecting = "a sweep value is a number, true or false, or a name"
+)]
+pub enum Value {
+    /// A flag, for a field that is `true` or `false`.
+    Flag(bool),
+    /// A number, for a numeric field.
+    Number(f64),
+    /// A name, for a field that is one of a few words (e.g. `Shared`).
+    Name(String),
+}
+
+impl std::fmt::Display for Value {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Value::Flag(b) => write!(f, "{b}"),
+            Value::Number(x) => write!(f, "{x}"),
+            Value::Name(n) => f.write_str(n),
+        }
+    }
 }
 
 /// A point of a sweep: its parameter values and its validated scenario.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Point {
     /// (field, value) of every swept field; empty without a sweep.
-    pub parameters: Vec<(String, f64)>,
+    pub parameters: Vec<(String, Value)>,
     /// The scenario at this point.
     pub setup: Setup,
 }

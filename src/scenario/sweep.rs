@@ -2,33 +2,83 @@
 //! point of its own.
 
 use super::locate::Step::{self, Field, Index};
-use super::{Axis, Scenario};
+use super::{Axis, MemoryScope, Scenario, Table, Value};
 
-/// The fields a sweep can vary, and whether their values must be whole numbers.
-pub const FIELDS: [(&str, bool); 12] = [
-    ("population.robots", true),
-    ("population.caregivers", true),
-    ("population.robots_per_caregiver", true),
-    ("population.capacity", true),
-    ("robot.h", false),
-    ("robot.epsilon", false),
-    ("robot.new_word_q", false),
-    ("robot.affordance_rate", false),
-    ("robot.naming_rate", false),
-    ("caregiver.h", false),
-    ("caregiver.gesture_prior", false),
-    ("reps", true),
+/// What values a swept field takes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// Whole numbers (0 to 4e9).
+    Whole,
+    /// Finite numbers.
+    Real,
+    /// `true` or `false`.
+    Flag,
+    /// One of these names.
+    Choice(&'static [&'static str]),
+}
+
+impl Kind {
+    /// Whether `value` is one this kind takes.
+    fn takes(self, value: &Value) -> bool {
+        match (self, value) {
+            (Kind::Whole, Value::Number(v)) => v.fract() == 0.0 && (0.0..=4e9).contains(v),
+            (Kind::Real, Value::Number(v)) => v.is_finite(),
+            (Kind::Flag, Value::Flag(_)) => true,
+            (Kind::Choice(names), Value::Name(n)) => names.contains(&n.as_str()),
+            _ => false,
+        }
+    }
+
+    /// What this kind takes, for error messages.
+    fn describe(self) -> String {
+        match self {
+            Kind::Whole => "a whole number".into(),
+            Kind::Real => "a finite number".into(),
+            Kind::Flag => "true or false".into(),
+            Kind::Choice(names) => format!("one of {}", names.join(", ")),
+        }
+    }
+}
+
+/// Both scopes of a population's caregiver memory and of its table.
+const SCOPES: &[&str] = &["Shared", "PerRobot"];
+
+/// The fields a sweep can vary, and the values each takes.
+pub const FIELDS: [(&str, Kind); 17] = [
+    ("population.robots", Kind::Whole),
+    ("population.caregivers", Kind::Whole),
+    ("population.robots_per_caregiver", Kind::Whole),
+    ("population.capacity", Kind::Whole),
+    ("population.memory", Kind::Choice(SCOPES)),
+    ("population.table", Kind::Choice(SCOPES)),
+    ("robot.h", Kind::Real),
+    ("robot.epsilon", Kind::Real),
+    ("robot.new_word_q", Kind::Real),
+    ("robot.affordance_rate", Kind::Real),
+    ("robot.naming_rate", Kind::Real),
+    ("robot.name_credit", Kind::Flag),
+    ("caregiver.h", Kind::Real),
+    ("caregiver.gesture_prior", Kind::Real),
+    ("caregiver.understands_names", Kind::Flag),
+    ("caregiver.names_objects", Kind::Flag),
+    ("reps", Kind::Whole),
 ];
 
 type Problems = Vec<(Vec<Step<'static>>, String)>;
 
 /// A point of the grid: (field, value) of every axis, and the scenario with them applied.
-type GridPoint = (Vec<(String, f64)>, Scenario);
+type GridPoint = (Vec<(String, Value)>, Scenario);
 
-/// Sets `field` of `s` to `value` (a field of [`FIELDS`], a checked value).
+/// Sets `field` of `s` to `value` (a field of [`FIELDS`], a value of its kind).
 /// `population.robots_per_caregiver` k sets the caregivers to robots / k, rounded up.
-fn apply(s: &mut Scenario, field: &str, value: f64) {
-    let whole = value as u32;
+fn apply(s: &mut Scenario, field: &str, value: &Value) {
+    let (number, flag) = match *value {
+        Value::Number(v) => (v, false),
+        Value::Flag(b) => (0.0, b),
+        Value::Name(_) => (0.0, false),
+    };
+    let whole = number as u32;
+    let shared = matches!(value, Value::Name(n) if n == "Shared");
     match field {
         "population.robots" => s.population.robots = whole,
         "population.caregivers" => s.population.caregivers = whole,
@@ -36,13 +86,30 @@ fn apply(s: &mut Scenario, field: &str, value: f64) {
             s.population.caregivers = s.population.robots.div_ceil(whole.max(1));
         }
         "population.capacity" => s.population.capacity = whole,
-        "robot.h" => s.robot.h = value as f32,
-        "robot.epsilon" => s.robot.epsilon = value as f32,
-        "robot.new_word_q" => s.robot.new_word_q = value as f32,
-        "robot.affordance_rate" => s.robot.affordance_rate = value as f32,
-        "robot.naming_rate" => s.robot.naming_rate = value as f32,
-        "caregiver.h" => s.caregiver.h = value as f32,
-        "caregiver.gesture_prior" => s.caregiver.gesture_prior = value as f32,
+        "population.memory" => {
+            s.population.memory = if shared {
+                MemoryScope::Shared
+            } else {
+                MemoryScope::PerRobot
+            }
+        }
+        "population.table" => {
+            s.population.table = if shared {
+                Table::Shared
+            } else {
+                Table::PerRobot
+            }
+        }
+        "robot.h" => s.robot.h = number as f32,
+        "robot.epsilon" => s.robot.epsilon = number as f32,
+        "robot.new_word_q" => s.robot.new_word_q = number as f32,
+        "robot.affordance_rate" => s.robot.affordance_rate = number as f32,
+        "robot.naming_rate" => s.robot.naming_rate = number as f32,
+        "robot.name_credit" => s.robot.name_credit = flag,
+        "caregiver.h" => s.caregiver.h = number as f32,
+        "caregiver.gesture_prior" => s.caregiver.gesture_prior = number as f32,
+        "caregiver.understands_names" => s.caregiver.understands_names = flag,
+        "caregiver.names_objects" => s.caregiver.names_objects = flag,
         "reps" => s.reps = i64::from(whole),
         _ => unreachable!("fields are checked against FIELDS"),
     }
@@ -63,21 +130,15 @@ pub(super) fn expand(s: &Scenario, axes: &[Axis]) -> Result<Vec<GridPoint>, Prob
                     FIELDS.map(|(name, _)| name).join(", ")
                 ),
             )),
-            Some(&(_, whole)) => {
+            Some(&(_, kind)) => {
                 if axis.values.is_empty() {
                     problems.push((at("values"), "a sweep axis needs at least one value".into()));
                 }
-                for (k, &v) in axis.values.iter().enumerate() {
-                    let bad = !v.is_finite()
-                        || (whole && (v.fract() != 0.0 || !(0.0..=4e9).contains(&v)));
-                    if bad {
+                for (k, v) in axis.values.iter().enumerate() {
+                    if !kind.takes(v) {
                         let here = vec![Field("sweep"), Index(i), Field("values"), Index(k)];
-                        let kind = if whole {
-                            "a whole number"
-                        } else {
-                            "a finite number"
-                        };
-                        problems.push((here, format!("{} takes {kind}, not {v}", axis.field)));
+                        let message = format!("{} takes {}, not {v}", axis.field, kind.describe());
+                        problems.push((here, message));
                     }
                 }
             }
@@ -94,11 +155,11 @@ pub(super) fn expand(s: &Scenario, axes: &[Axis]) -> Result<Vec<GridPoint>, Prob
         points = points
             .into_iter()
             .flat_map(|(parameters, scenario)| {
-                axis.values.iter().map(move |&v| {
+                axis.values.iter().map(move |v| {
                     let mut scenario = scenario.clone();
                     apply(&mut scenario, &axis.field, v);
                     let mut parameters = parameters.clone();
-                    parameters.push((axis.field.clone(), v));
+                    parameters.push((axis.field.clone(), v.clone()));
                     (parameters, scenario)
                 })
             })
@@ -123,7 +184,14 @@ mod tests {
     fn axis(field: &str, values: &[f64]) -> Axis {
         Axis {
             field: field.into(),
-            values: values.to_vec(),
+            values: values.iter().map(|&v| Value::Number(v)).collect(),
+        }
+    }
+
+    fn number(v: &Value) -> f64 {
+        match v {
+            Value::Number(x) => *x,
+            _ => panic!("{v} is not a number"),
         }
     }
 
@@ -135,7 +203,10 @@ mod tests {
         ];
         let points = expand(&base(), &axes).unwrap();
         assert_eq!(points.len(), 6);
-        let order: Vec<(f64, f64)> = points.iter().map(|(p, _)| (p[0].1, p[1].1)).collect();
+        let order: Vec<(f64, f64)> = points
+            .iter()
+            .map(|(p, _)| (number(&p[0].1), number(&p[1].1)))
+            .collect();
         assert_eq!(
             order,
             [
@@ -173,14 +244,73 @@ mod tests {
     }
 
     #[test]
+    fn scopes_and_flags_are_swept_by_name() {
+        let names = |names: &[&str]| Axis {
+            field: String::new(),
+            values: names.iter().map(|&n| Value::Name(n.into())).collect(),
+        };
+        let axes = [
+            Axis {
+                field: "population.memory".into(),
+                ..names(&["Shared", "PerRobot"])
+            },
+            Axis {
+                field: "population.table".into(),
+                ..names(&["PerRobot"])
+            },
+            Axis {
+                field: "caregiver.names_objects".into(),
+                values: vec![Value::Flag(false)],
+            },
+        ];
+        let points = expand(&base(), &axes).unwrap();
+        let scopes: Vec<_> = points
+            .iter()
+            .map(|(_, s)| {
+                (
+                    s.population.memory,
+                    s.population.table,
+                    s.caregiver.names_objects,
+                )
+            })
+            .collect();
+        assert_eq!(
+            scopes,
+            [
+                (MemoryScope::Shared, Table::PerRobot, false),
+                (MemoryScope::PerRobot, Table::PerRobot, false)
+            ]
+        );
+        assert_eq!(
+            points[1].0[0],
+            ("population.memory".into(), Value::Name("PerRobot".into()))
+        );
+    }
+
+    #[test]
     fn bad_axes_are_all_reported() {
         let axes = [
             axis("robot.colour", &[1.0]),
             axis("reps", &[2.5]),
             axis("robot.h", &[]),
             axis("robot.h", &[1.0]),
+            axis("population.memory", &[1.0]),
+            Axis {
+                field: "caregiver.h".into(),
+                values: vec![Value::Name("Shared".into()), Value::Flag(true)],
+            },
+            Axis {
+                field: "population.table".into(),
+                values: vec![Value::Name("Sharde".into())],
+            },
         ];
         let problems = expand(&base(), &axes).unwrap_err();
-        assert_eq!(problems.len(), 4, "{problems:?}");
+        assert_eq!(problems.len(), 8, "{problems:?}");
+        assert!(
+            problems
+                .iter()
+                .any(|(_, m)| m == "population.table takes one of Shared, PerRobot, not Sharde"),
+            "{problems:?}"
+        );
     }
 }
