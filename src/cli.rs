@@ -5,7 +5,7 @@ use crate::experiment;
 use crate::kinematics::Body;
 use crate::physics::Physics;
 use crate::report::{RunLog, human_summary, prepare_output, summarize_points, write_outputs};
-use crate::scenario::{self, Setup, Value};
+use crate::scenario::{self, AxisValue, Setup};
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
@@ -277,7 +277,7 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
             let elapsed = started.elapsed();
             bar.finish_and_clear();
             log.finish()?;
-            let described: Vec<(&[(String, Value)], &Setup)> = points
+            let described: Vec<(&[(String, AxisValue)], &Setup)> = points
                 .iter()
                 .map(|p| (p.parameters.as_slice(), &p.setup))
                 .collect();

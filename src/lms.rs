@@ -123,7 +123,7 @@ pub struct Batch {
 }
 
 impl Batch {
-    /// The batch of `samples`, each `inputs` wide (shorter ones padded with 0).
+    /// The batch of `samples`, each cut or padded with 0 to `inputs` values.
     pub fn new<'a>(inputs: usize, samples: impl IntoIterator<Item = &'a [f32]>) -> Self {
         let mut batch = Self {
             samples: 0,

@@ -334,10 +334,10 @@ fn a_shared_caregiver_memory_is_a_convention_that_speeds_two_babbling_robots() {
 
 #[test]
 fn the_memory_sweep_shows_scope_only_matters_once_a_caregiver_attends_several_robots() {
-    use motorlex::scenario::Value;
+    use motorlex::scenario::AxisValue;
     let points = scenario::load_plan(Path::new("scenarios/population_memory.ron")).unwrap();
     assert_eq!(points.len(), 2 * 2 * 4);
-    let value = |p: &scenario::Point, field: &str| -> Value {
+    let value = |p: &scenario::Point, field: &str| -> AxisValue {
         p.parameters
             .iter()
             .find(|(f, _)| f == field)
@@ -348,9 +348,9 @@ fn the_memory_sweep_shows_scope_only_matters_once_a_caregiver_attends_several_ro
         let point = points
             .iter()
             .find(|p| {
-                value(p, "caregiver.names_objects") == Value::Flag(names)
-                    && value(p, "population.memory") == Value::Name(memory.into())
-                    && value(p, "population.robots_per_caregiver") == Value::Number(k)
+                value(p, "caregiver.names_objects") == AxisValue::Flag(names)
+                    && value(p, "population.memory") == AxisValue::Name(memory.into())
+                    && value(p, "population.robots_per_caregiver") == AxisValue::Number(k)
             })
             .unwrap();
         let setup = Arc::new(point.setup.clone());

@@ -5,7 +5,7 @@ use super::verbs::{VerbModelSummary, verb_summary};
 use crate::experiment::{Batch, RobotResult};
 use crate::lexicon::Gesture;
 use crate::robot::Arm;
-use crate::scenario::{Setup, Value};
+use crate::scenario::{AxisValue, Setup};
 use crate::stats::{convergence, mean_sd, welch};
 use serde::Serialize as DeriveSerialize;
 use serde::ser::{Serialize, Serializer};
@@ -22,7 +22,7 @@ impl Serialize for OrderedMap {
 
 /// A sweep point's parameter values, serialized as a JSON object in axis order.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Parameters(pub Vec<(String, Value)>);
+pub struct Parameters(pub Vec<(String, AxisValue)>);
 
 impl Serialize for Parameters {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
@@ -385,7 +385,10 @@ pub fn summarize(setup: &Setup, reps: u32, results: &[Batch]) -> Report {
 
 /// Summarizes a sweep: every point (its parameters and setup) with its results. Without
 /// parameters (no sweep) this is [`summarize`] of the one point.
-pub fn summarize_points(points: &[(&[(String, Value)], &Setup)], results: &[Vec<Batch>]) -> Report {
+pub fn summarize_points(
+    points: &[(&[(String, AxisValue)], &Setup)],
+    results: &[Vec<Batch>],
+) -> Report {
     let empty = || Curves {
         names: Vec::new(),
         curves: Vec::new(),

@@ -121,7 +121,7 @@ pub struct Axis {
     /// The field, e.g. `population.capacity` (see [`sweep::FIELDS`]).
     pub field: String,
     /// Its values, in order: numbers, `true`/`false` or names, as the field takes.
-    pub values: Vec<Value>,
+    pub values: Vec<AxisValue>,
 }
 
 /// A value of a sweep axis.
@@ -130,7 +130,7 @@ pub struct Axis {
     untagged,
     expecting = "a sweep value is a number, true or false, or a name"
 )]
-pub enum Value {
+pub enum AxisValue {
     /// A flag, for a field that is `true` or `false`.
     Flag(bool),
     /// A number, for a numeric field.
@@ -139,12 +139,12 @@ pub enum Value {
     Name(String),
 }
 
-impl std::fmt::Display for Value {
+impl std::fmt::Display for AxisValue {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            Value::Flag(b) => write!(f, "{b}"),
-            Value::Number(x) => write!(f, "{x}"),
-            Value::Name(n) => f.write_str(n),
+            AxisValue::Flag(b) => write!(f, "{b}"),
+            AxisValue::Number(x) => write!(f, "{x}"),
+            AxisValue::Name(n) => f.write_str(n),
         }
     }
 }
@@ -153,7 +153,7 @@ impl std::fmt::Display for Value {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Point {
     /// (field, value) of every swept field; empty without a sweep.
-    pub parameters: Vec<(String, Value)>,
+    pub parameters: Vec<(String, AxisValue)>,
     /// The scenario at this point.
     pub setup: Setup,
 }

@@ -2,7 +2,7 @@
 //! point of its own.
 
 use super::locate::Step::{self, Field, Index};
-use super::{Axis, MemoryScope, Scenario, Table, Value};
+use super::{Axis, AxisValue, MemoryScope, Scenario, Table};
 
 /// What values a swept field takes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -19,12 +19,12 @@ pub enum Kind {
 
 impl Kind {
     /// Whether `value` is one this kind takes.
-    fn takes(self, value: &Value) -> bool {
+    fn takes(self, value: &AxisValue) -> bool {
         match (self, value) {
-            (Kind::Whole, Value::Number(v)) => v.fract() == 0.0 && (0.0..=4e9).contains(v),
-            (Kind::Real, Value::Number(v)) => v.is_finite(),
-            (Kind::Flag, Value::Flag(_)) => true,
-            (Kind::Choice(names), Value::Name(n)) => names.contains(&n.as_str()),
+            (Kind::Whole, AxisValue::Number(v)) => v.fract() == 0.0 && (0.0..=4e9).contains(v),
+            (Kind::Real, AxisValue::Number(v)) => v.is_finite(),
+            (Kind::Flag, AxisValue::Flag(_)) => true,
+            (Kind::Choice(names), AxisValue::Name(n)) => names.contains(&n.as_str()),
             _ => false,
         }
     }
@@ -67,18 +67,18 @@ pub const FIELDS: [(&str, Kind); 17] = [
 type Problems = Vec<(Vec<Step<'static>>, String)>;
 
 /// A point of the grid: (field, value) of every axis, and the scenario with them applied.
-type GridPoint = (Vec<(String, Value)>, Scenario);
+type GridPoint = (Vec<(String, AxisValue)>, Scenario);
 
 /// Sets `field` of `s` to `value` (a field of [`FIELDS`], a value of its kind).
 /// `population.robots_per_caregiver` k sets the caregivers to robots / k, rounded up.
-fn apply(s: &mut Scenario, field: &str, value: &Value) {
+fn apply(s: &mut Scenario, field: &str, value: &AxisValue) {
     let (number, flag) = match *value {
-        Value::Number(v) => (v, false),
-        Value::Flag(b) => (0.0, b),
-        Value::Name(_) => (0.0, false),
+        AxisValue::Number(v) => (v, false),
+        AxisValue::Flag(b) => (0.0, b),
+        AxisValue::Name(_) => (0.0, false),
     };
     let whole = number as u32;
-    let shared = matches!(value, Value::Name(n) if n == "Shared");
+    let shared = matches!(value, AxisValue::Name(n) if n == "Shared");
     match field {
         "population.robots" => s.population.robots = whole,
         "population.caregivers" => s.population.caregivers = whole,
@@ -184,13 +184,13 @@ mod tests {
     fn axis(field: &str, values: &[f64]) -> Axis {
         Axis {
             field: field.into(),
-            values: values.iter().map(|&v| Value::Number(v)).collect(),
+            values: values.iter().map(|&v| AxisValue::Number(v)).collect(),
         }
     }
 
-    fn number(v: &Value) -> f64 {
+    fn number(v: &AxisValue) -> f64 {
         match v {
-            Value::Number(x) => *x,
+            AxisValue::Number(x) => *x,
             _ => panic!("{v} is not a number"),
         }
     }
@@ -247,7 +247,7 @@ mod tests {
     fn scopes_and_flags_are_swept_by_name() {
         let names = |names: &[&str]| Axis {
             field: String::new(),
-            values: names.iter().map(|&n| Value::Name(n.into())).collect(),
+            values: names.iter().map(|&n| AxisValue::Name(n.into())).collect(),
         };
         let axes = [
             Axis {
@@ -260,7 +260,7 @@ mod tests {
             },
             Axis {
                 field: "caregiver.names_objects".into(),
-                values: vec![Value::Flag(false)],
+                values: vec![AxisValue::Flag(false)],
             },
         ];
         let points = expand(&base(), &axes).unwrap();
@@ -283,7 +283,10 @@ mod tests {
         );
         assert_eq!(
             points[1].0[0],
-            ("population.memory".into(), Value::Name("PerRobot".into()))
+            (
+                "population.memory".into(),
+                AxisValue::Name("PerRobot".into())
+            )
         );
     }
 
@@ -297,11 +300,11 @@ mod tests {
             axis("population.memory", &[1.0]),
             Axis {
                 field: "caregiver.h".into(),
-                values: vec![Value::Name("Shared".into()), Value::Flag(true)],
+                values: vec![AxisValue::Name("Shared".into()), AxisValue::Flag(true)],
             },
             Axis {
                 field: "population.table".into(),
-                values: vec![Value::Name("Sharde".into())],
+                values: vec![AxisValue::Name("Sharde".into())],
             },
         ];
         let problems = expand(&base(), &axes).unwrap_err();
