@@ -92,6 +92,10 @@ pub struct CaregiverLoad {
     pub served: u64,
     /// Most requests it answered in one step.
     pub peak: u32,
+    /// Objects it handed over from memory for a heard word.
+    pub from_memory: u64,
+    /// Of those, the ones whose meaning in its memory failed the robot.
+    pub misled: u64,
     /// Steps its world ran.
     pub steps: u32,
 }
@@ -164,6 +168,8 @@ pub fn collect(setup: &Setup, world: &mut World) -> Batch {
             id: *id,
             served: attention.served,
             peak: attention.peak,
+            from_memory: attention.from_memory,
+            misled: attention.misled,
             steps,
         })
         .collect();

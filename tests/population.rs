@@ -333,7 +333,7 @@ fn a_shared_caregiver_memory_is_a_convention_that_speeds_two_babbling_robots() {
 }
 
 #[test]
-fn the_memory_sweep_shows_scope_only_matters_once_a_caregiver_attends_several_robots() {
+fn the_memory_sweep_shows_interference_that_a_shared_convention_outweighs() {
     use motorlex::scenario::AxisValue;
     let points = scenario::load_plan(Path::new("scenarios/population_memory.ron")).unwrap();
     assert_eq!(points.len(), 2 * 2 * 4);
@@ -344,7 +344,7 @@ fn the_memory_sweep_shows_scope_only_matters_once_a_caregiver_attends_several_ro
             .map(|(_, v)| v.clone())
             .unwrap()
     };
-    let run = |names: bool, memory: &str, k: f64, reps: u32| -> Vec<experiment::RobotResult> {
+    let run = |names: bool, memory: &str, k: f64, reps: u32| -> experiment::Batch {
         let point = points
             .iter()
             .find(|p| {
@@ -355,18 +355,23 @@ fn the_memory_sweep_shows_scope_only_matters_once_a_caregiver_attends_several_ro
             .unwrap();
         let setup = Arc::new(point.setup.clone());
         let mut batches = experiment::run(&setup, reps, 2, &|_| ()).unwrap();
-        std::mem::take(&mut batches[0].robots)
+        batches.remove(0)
     };
     // One robot per caregiver: a shared memory is that robot's own, robot for robot.
     for names in [true, false] {
         assert_eq!(run(names, "Shared", 1.0, 5), run(names, "PerRobot", 1.0, 5));
     }
-    // Babbling only, twenty robots per caregiver (100 reps: 2,000 robots a side, so the
-    // difference, about 2.7 iterations, is several standard errors): the shared memory is a
-    // convention the robots find together, so their own convergence comes sooner on average.
-    let mean_convergence = |robots: &[experiment::RobotResult]| {
+    // Twenty robots per caregiver, 100 reps (2,000 robots a side).
+    let misled = |batch: &experiment::Batch| {
+        let sum = |f: fn(&experiment::CaregiverLoad) -> u64| -> f64 {
+            batch.caregivers.iter().map(f).sum::<u64>() as f64
+        };
+        sum(|c| c.misled) / sum(|c| c.from_memory)
+    };
+    let mean_convergence = |batch: &experiment::Batch| {
         let window = points[0].setup.window as usize;
-        let times: Vec<f64> = robots
+        let times: Vec<f64> = batch
+            .robots
             .iter()
             .filter_map(|r| {
                 let rewards: Vec<f32> = r.steps.iter().map(|s| s.reward).collect();
@@ -378,10 +383,25 @@ fn the_memory_sweep_shows_scope_only_matters_once_a_caregiver_attends_several_ro
             .collect();
         times.iter().sum::<f64>() / times.len() as f64
     };
-    let shared = mean_convergence(&run(false, "Shared", 20.0, 100));
-    let separate = mean_convergence(&run(false, "PerRobot", 20.0, 100));
-    assert!(
-        shared + 1.5 < separate,
-        "shared {shared}, separate {separate}"
-    );
+    for names in [true, false] {
+        let (shared, separate) = (
+            run(names, "Shared", 20.0, 100),
+            run(names, "PerRobot", 20.0, 100),
+        );
+        // The interference is real: one robot's meaning of a word misleads the caregiver
+        // with another, so a shared memory's meanings fail the robots more often.
+        assert!(
+            misled(&shared) > 1.2 * misled(&separate),
+            "names {names}: misled {} shared, {} separate",
+            misled(&shared),
+            misled(&separate)
+        );
+        // Babbling only, the shared memory is also a convention the robots find together,
+        // which outweighs the interference: their own convergence comes sooner on average
+        // (by about 2.7 iterations, several standard errors).
+        if !names {
+            let (a, b) = (mean_convergence(&shared), mean_convergence(&separate));
+            assert!(a + 1.5 < b, "convergence: shared {a}, separate {b}");
+        }
+    }
 }

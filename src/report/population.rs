@@ -74,6 +74,10 @@ pub struct CaregiverLoad {
     pub requests_per_step: f64,
     /// Most requests a caregiver answered in one step.
     pub peak: u32,
+    /// Share of the objects handed over from memory for a heard word whose meaning there
+    /// failed the robot (0..=1; 0 when none was): how often the caregiver was misled, by
+    /// another robot's meaning of the word or by this robot's change of mind.
+    pub misled: f64,
 }
 
 /// Population measures of one condition (every robot of every repetition).
@@ -253,6 +257,8 @@ pub fn population(
     let waits: Vec<f64> = robots.iter().map(|r| f64::from(r.waits)).collect();
     let steps: u64 = batch.caregivers.iter().map(|c| u64::from(c.steps)).sum();
     let served: u64 = batch.caregivers.iter().map(|c| c.served).sum();
+    let from_memory: u64 = batch.caregivers.iter().map(|c| c.from_memory).sum();
+    let misled: u64 = batch.caregivers.iter().map(|c| c.misled).sum();
     let summary = PopulationSummary {
         robots: n,
         reward_quantiles: pass.quantiles.clone(),
@@ -269,6 +275,7 @@ pub fn population(
             caregivers: batch.caregivers.len(),
             requests_per_step: round(served as f64 / steps.max(1) as f64, 6),
             peak: batch.caregivers.iter().map(|c| c.peak).max().unwrap_or(0),
+            misled: round(misled as f64 / from_memory.max(1) as f64, 6),
         },
     };
     let rows = robots

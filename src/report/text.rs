@@ -81,11 +81,12 @@ fn write_conditions(out: &mut String, conditions: &[ConditionSummary], tables: b
         if population.robots > reps as usize {
             let _ = writeln!(
                 out,
-                "  population: {} robots; waits {:.1} steps on average; caregivers answer {:.2} requests per step (peak {})",
+                "  population: {} robots; waits {:.1} steps on average; caregivers answer {:.2} requests per step (peak {}), misled by a word's meaning in {:.1} % of their answers from memory",
                 population.robots,
                 population.waits.mean,
                 population.caregiver_load.requests_per_step,
-                population.caregiver_load.peak
+                population.caregiver_load.peak,
+                100.0 * population.caregiver_load.misled
             );
         }
         if !tables {

@@ -102,16 +102,22 @@ pub fn respond(
     });
 }
 
-/// Each caregiver reads its robots' antennas: its bandit learns from the robot's reward, and
-/// after a success it names the object it gave (if it `names_objects`).
+/// Each caregiver reads its robots' antennas: its bandit learns from the robot's reward (and
+/// counts the answers to a word whose meaning in its memory failed the robot), and after a
+/// success it names the object it gave (if it `names_objects`).
 pub fn observe(
     rules: Res<Rules>,
     threading: Res<Threading>,
-    mut caregivers: Query<(&Presence, &Wards, &mut Mind)>,
+    mut caregivers: Query<(&Presence, &Wards, &mut Mind, &mut Attention)>,
     robots: Query<(&RobotId, &Feedback, &mut Exchange)>,
 ) {
     let (h, names) = (rules.setup.caregiver.h, rules.setup.caregiver.names_objects);
-    each!(threading, caregivers, |(presence, wards, mut mind)| {
+    each!(threading, caregivers, |(
+        presence,
+        wards,
+        mut mind,
+        mut attention,
+    )| {
         if !presence.present {
             return;
         }
@@ -124,6 +130,11 @@ pub fn observe(
             if let (Some(stimulus), Some(object)) = (exchange.stimulus, exchange.given) {
                 // The mind that chose exists: `respond` made it.
                 if let Some(mind) = mind.0.existing(id.index) {
+                    if let Stimulus::Heard(_) = stimulus {
+                        let meant = mind.values(stimulus)[usize::from(object)] > 0.0;
+                        attention.from_memory += 1;
+                        attention.misled += u64::from(meant && !feedback.satisfied);
+                    }
                     mind.learn(stimulus, object, feedback.reward, h);
                 }
             }

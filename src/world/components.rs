@@ -280,6 +280,11 @@ pub struct Attention {
     pub served: u64,
     /// Most requests answered in one step.
     pub peak: u32,
+    /// Objects handed over from memory for a heard word (not a real name it understands).
+    pub from_memory: u64,
+    /// Of those, the ones its memory held a meaning for (a positive value) that failed the
+    /// robot: the word meant something else to this robot, or to it now.
+    pub misled: u64,
 }
 
 /// Whether the caregiver is there now, and when it will be.
