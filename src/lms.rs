@@ -218,6 +218,30 @@ mod tests {
         }
     }
 
+    proptest::proptest! {
+        #[test]
+        fn batch_scores_match_single_scores(
+            inputs in 1usize..9,
+            outputs in 1usize..20,
+            steps in proptest::collection::vec((0usize..40, 0usize..20), 0..30),
+            features in proptest::collection::vec(-1.0f32..1.0, 9 * 40),
+            samples in 1usize..40,
+        ) {
+            let rows: Vec<&[f32]> = features.chunks_exact(9).take(samples).collect();
+            let mut net = Lms::new(inputs, outputs, 0.2);
+            for &(sample, hot) in &steps {
+                net.train_one_hot(rows[sample % samples], hot % outputs);
+            }
+            let batch = Batch::new(inputs, rows.iter().copied());
+            for j in 0..outputs {
+                for (i, x) in rows.iter().enumerate() {
+                    let lane = net.scores(&batch, i / LANES, j)[i % LANES];
+                    proptest::prop_assert_eq!(lane.to_bits(), net.score(x, j).to_bits());
+                }
+            }
+        }
+    }
+
     #[test]
     fn one_step_follows_equation_one() {
         let mut net = Lms::new(2, 2, 0.5);
