@@ -408,8 +408,12 @@ pub fn load(path: &Path) -> Result<Setup, Diagnostics> {
 /// Parses and validates scenario text, as written; `path` is only used in messages.
 pub fn parse(path: &Path, src: &str) -> Result<Setup, Diagnostics> {
     let scenario = syntax(path, src)?;
-    plan_of(path, src, &scenario)?;
-    compile::compile(&scenario, path).map_err(|p| located(path, src, p, ""))
+    let mut points = plan_of(path, src, &scenario)?;
+    match points.pop() {
+        // Without a sweep the one point is the scenario itself, already compiled.
+        Some(point) if scenario.sweep.is_empty() => Ok(point.setup),
+        _ => compile::compile(&scenario, path).map_err(|p| located(path, src, p, "")),
+    }
 }
 
 /// Reads a scenario file and validates every point of its sweep (one point without a sweep).
