@@ -67,6 +67,14 @@ impl CaregiverMind {
             .update(self.row(stimulus), usize::from(object), reward, h);
     }
 
+    /// Whether its memory holds `object` as a meaning of `stimulus`: a positive value, learned
+    /// (or, for a gesture, the prior).
+    pub fn means(&self, stimulus: Stimulus, object: u8) -> bool {
+        self.values(stimulus)
+            .get(usize::from(object))
+            .is_some_and(|&q| q > 0.0)
+    }
+
     /// The caregiver's values for `stimulus`, one per object.
     pub fn values(&self, stimulus: Stimulus) -> &[f32] {
         self.table.row(self.row(stimulus))
@@ -211,6 +219,8 @@ mod tests {
         for _ in 0..20 {
             assert_eq!(mind.choose(heard, &mut rng), second);
         }
+        assert!(mind.means(heard, second) && !mind.means(heard, first));
+        assert!(!mind.means(heard, 6), "past the objects");
     }
 
     #[test]

@@ -131,9 +131,9 @@ pub fn observe(
                 // The mind that chose exists: `respond` made it.
                 if let Some(mind) = mind.0.existing(id.index) {
                     if let Stimulus::Heard(_) = stimulus {
-                        let meant = mind.values(stimulus)[usize::from(object)] > 0.0;
                         attention.from_memory += 1;
-                        attention.misled += u64::from(meant && !feedback.satisfied);
+                        let misled = mind.means(stimulus, object) && !feedback.satisfied;
+                        attention.misled += u64::from(misled);
                     }
                     mind.learn(stimulus, object, feedback.reward, h);
                 }
