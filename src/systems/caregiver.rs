@@ -121,6 +121,7 @@ pub fn observe(
         if !presence.present {
             return;
         }
+        let (mut from_memory, mut misled) = (0, 0);
         for &robot in wards.collection() {
             // SAFETY: a robot is in exactly one caregiver's `Wards` (`CaredBy` is a
             // relationship), so no two caregivers reach the same robot's `Exchange`.
@@ -131,9 +132,8 @@ pub fn observe(
                 // The mind that chose exists: `respond` made it.
                 if let Some(mind) = mind.0.existing(id.index) {
                     if let Stimulus::Heard(_) = stimulus {
-                        attention.from_memory += 1;
-                        let misled = mind.means(stimulus, object) && !feedback.satisfied;
-                        attention.misled += u64::from(misled);
+                        from_memory += 1;
+                        misled += u64::from(!feedback.satisfied && mind.means(stimulus, object));
                     }
                     mind.learn(stimulus, object, feedback.reward, h);
                 }
@@ -141,6 +141,10 @@ pub fn observe(
             if names && feedback.satisfied && exchange.given.is_some() {
                 exchange.name_heard = exchange.given;
             }
+        }
+        if from_memory > 0 {
+            attention.from_memory += from_memory;
+            attention.misled += misled;
         }
     });
 }
