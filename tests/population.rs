@@ -398,7 +398,7 @@ fn the_memory_sweep_shows_interference_that_a_shared_convention_outweighs() {
         );
         // Babbling only, the shared memory is also a convention the robots find together,
         // which outweighs the interference: their own convergence comes sooner on average
-        // (by about 2.7 iterations, several standard errors).
+        // (by about 2.7 iterations, some nine standard errors).
         if !names {
             let (a, b) = (mean_convergence(&shared), mean_convergence(&separate));
             assert!(a + 1.5 < b, "convergence: shared {a}, separate {b}");
