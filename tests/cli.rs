@@ -268,6 +268,27 @@ fn a_stale_summary_is_removed_before_the_run() {
 }
 
 #[test]
+fn every_bundled_scenario_checks() {
+    let mut files: Vec<PathBuf> = std::fs::read_dir("scenarios")
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "ron"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 8, "{files:?}");
+    for file in files {
+        let out = motorlex(&["check", file.to_str().unwrap()]);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{}: {}",
+            file.display(),
+            text(&out.stderr)
+        );
+    }
+}
+
+#[test]
 fn check_describes_the_run() {
     let out = motorlex(&["check", "scenarios/paper_vocabulary.ron"]);
     assert_eq!(out.status.code(), Some(0));
@@ -595,6 +616,68 @@ fn a_bad_sweep_field_is_located() {
             text(&out.stderr)
         );
     }
+    let no_model = bundled("scenarios/population_caregiver_load.ron").replace(
+        "field: \"population.robots_per_caregiver\", values: [1, 2, 5, 10, 20]",
+        "field: \"verb_model.hidden\", values: [16]",
+    );
+    std::fs::write(&path, no_model).unwrap();
+    let out = motorlex(&["check", path.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out.stderr).starts_with(&format!(
+            "{}:66:21: \"verb_model.hidden\" is swept, but the scenario has no verb_model",
+            path.display()
+        )),
+        "{}",
+        text(&out.stderr)
+    );
+}
+
+#[test]
+fn a_verb_model_sweep_reports_each_points_measures() {
+    let dir = tempfile::tempdir().unwrap();
+    let src = bundled("scenarios/verbs_sensitivity.ron")
+        .replace("reps: 20", "reps: 1")
+        .replace("values: [16, 32, 64]", "values: [8]")
+        .replace("values: [500, 2000]", "values: [20, 300]");
+    let path = dir.path().join("verbs.ron");
+    std::fs::write(&path, src).unwrap();
+    let out = dir.path().join("out");
+    let run = motorlex(&[
+        "run",
+        path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(run.status.code(), Some(0), "{}", text(&run.stderr));
+    let stdout = text(&run.stdout);
+    for epochs in [20, 300] {
+        let block = format!("== verb_model.hidden = 8, verb_model.epochs = {epochs}\n");
+        let at = stdout
+            .find(&block)
+            .unwrap_or_else(|| panic!("{block:?} in {stdout}"));
+        assert!(
+            stdout[at..].contains("  verb model: error "),
+            "each point prints its verb model's measures: {stdout}"
+        );
+    }
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+    let errors: Vec<f64> = summary["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| {
+            p["conditions"][0]["verb_model"]["trained_error_m"]
+                .as_f64()
+                .unwrap()
+        })
+        .collect();
+    assert_eq!(errors.len(), 2);
+    assert!(
+        errors[1] < errors[0] / 2.0,
+        "more training steps, closer trained commands: {errors:?}"
+    );
 }
 
 #[test]

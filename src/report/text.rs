@@ -1,6 +1,7 @@
 //! The human summary printed by `motorlex run`.
 
 use super::summary::{ConditionSummary, Dist, Summary, TestSummary};
+use super::verbs::VerbModelSummary;
 use std::fmt::Write as _;
 
 fn dist(d: &Dist) -> String {
@@ -76,6 +77,9 @@ fn write_conditions(out: &mut String, conditions: &[ConditionSummary], tables: b
             dist(&v.nouns),
             dist(&v.verbs)
         );
+        if let Some(m) = &c.verb_model {
+            let _ = writeln!(out, "  verb model: {}", verb_line(m));
+        }
         let population = &c.population;
         // More than one robot per repetition: how they shared their caregivers.
         if population.robots > reps as usize {
@@ -121,6 +125,23 @@ fn write_conditions(out: &mut String, conditions: &[ConditionSummary], tables: b
     }
 }
 
+/// The test phase's measures, "-" where a robot had nothing to measure.
+fn verb_line(m: &VerbModelSummary) -> String {
+    let mm = |v: Option<f64>| v.map_or("-".to_owned(), |v| format!("{:.1} mm", 1000.0 * v));
+    let number = |v: Option<f64>| v.map_or("-".to_owned(), |v| format!("{v:.2}"));
+    let share = |v: Option<f64>| v.map_or("-".to_owned(), |v| format!("{:.0} %", 100.0 * v));
+    format!(
+        "error {} per step on trained commands, {} at the end on novel pairs; noun-verb silhouette {}; nouns ending nearest their object {}; verb-only distance to the learned mean {} x the learned spread; {:.1} labels ({:.1} distinct) per robot",
+        mm(m.trained_error_m),
+        mm(m.generalisation_error_m),
+        number(m.noun_verb_silhouette),
+        share(m.nouns_toward_object),
+        number(m.verb_mean_ratio),
+        m.labels,
+        m.demonstrations
+    )
+}
+
 fn write_tests(out: &mut String, tests: &[TestSummary]) {
     for t in tests {
         let t_text = t.t.map_or("-".to_owned(), |t| format!("{t:.2}"));
@@ -128,6 +149,33 @@ fn write_tests(out: &mut String, tests: &[TestSummary]) {
             out,
             "\n{}: {} vs {}: Welch t = {t_text}, p = {:.2e}",
             t.metric, t.a, t.b, t.p
+        );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_verb_line_gives_millimetres_shares_and_dashes_for_nothing_measured() {
+        let m = VerbModelSummary {
+            trained_error_m: Some(0.00463),
+            generalisation_error_m: None,
+            noun_verb_silhouette: Some(0.203),
+            nouns_toward_object: Some(0.34),
+            verb_mean_ratio: Some(1.0317),
+            spread: Default::default(),
+            labels: 19.0,
+            demonstrations: 10.85,
+            commands: Vec::new(),
+        };
+        assert_eq!(
+            verb_line(&m),
+            "error 4.6 mm per step on trained commands, - at the end on novel pairs; \
+             noun-verb silhouette 0.20; nouns ending nearest their object 34 %; verb-only \
+             distance to the learned mean 1.03 x the learned spread; 19.0 labels (10.8 \
+             distinct) per robot"
         );
     }
 }

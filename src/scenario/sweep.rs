@@ -3,6 +3,7 @@
 
 use super::locate::Step::{self, Field, Index};
 use super::{Axis, AxisValue, MemoryScope, Scenario, Table};
+use crate::verbs::Training;
 
 /// What values a swept field takes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -43,8 +44,11 @@ impl Kind {
 /// Both scopes of a population's caregiver memory and of its table.
 const SCOPES: &[&str] = &["Shared", "PerRobot"];
 
+/// The training schedules a sweep can name (`Every(n)` has no name of its own).
+const TRAININGS: &[&str] = &["AtEnd", "Online"];
+
 /// The fields a sweep can vary, and the values each takes.
-pub const FIELDS: [(&str, Kind); 17] = [
+pub const FIELDS: [(&str, Kind); 22] = [
     ("population.robots", Kind::Whole),
     ("population.caregivers", Kind::Whole),
     ("population.robots_per_caregiver", Kind::Whole),
@@ -61,6 +65,11 @@ pub const FIELDS: [(&str, Kind); 17] = [
     ("caregiver.gesture_prior", Kind::Real),
     ("caregiver.understands_names", Kind::Flag),
     ("caregiver.names_objects", Kind::Flag),
+    ("verb_model.hidden", Kind::Whole),
+    ("verb_model.epochs", Kind::Whole),
+    ("verb_model.learning_rate", Kind::Real),
+    ("verb_model.clip", Kind::Real),
+    ("verb_model.training", Kind::Choice(TRAININGS)),
     ("reps", Kind::Whole),
 ];
 
@@ -70,7 +79,8 @@ type Problems = Vec<(Vec<Step<'static>>, String)>;
 type GridPoint = (Vec<(String, AxisValue)>, Scenario);
 
 /// Sets `field` of `s` to `value` (a field of [`FIELDS`], a value of its kind).
-/// `population.robots_per_caregiver` k sets the caregivers to robots / k, rounded up.
+/// `population.robots_per_caregiver` k sets the caregivers to robots / k, rounded up; a
+/// `verb_model` field needs the scenario to have a verb model (see [`expand`]).
 fn apply(s: &mut Scenario, field: &str, value: &AxisValue) {
     let (number, flag) = match *value {
         AxisValue::Number(v) => (v, false),
@@ -110,6 +120,28 @@ fn apply(s: &mut Scenario, field: &str, value: &AxisValue) {
         "caregiver.gesture_prior" => s.caregiver.gesture_prior = number as f32,
         "caregiver.understands_names" => s.caregiver.understands_names = flag,
         "caregiver.names_objects" => s.caregiver.names_objects = flag,
+        "verb_model.hidden"
+        | "verb_model.epochs"
+        | "verb_model.learning_rate"
+        | "verb_model.clip"
+        | "verb_model.training" => {
+            // Without a verb model there is nothing to set; expand refuses such an axis.
+            let Some(m) = s.verb_model.as_mut() else {
+                return;
+            };
+            match field {
+                "verb_model.hidden" => m.hidden = whole,
+                "verb_model.epochs" => m.epochs = whole,
+                "verb_model.learning_rate" => m.learning_rate = number as f32,
+                "verb_model.clip" => m.clip = number as f32,
+                _ => {
+                    m.training = match value {
+                        AxisValue::Name(n) if n == "Online" => Training::Online,
+                        _ => Training::AtEnd,
+                    }
+                }
+            }
+        }
         "reps" => s.reps = i64::from(whole),
         _ => unreachable!("fields are checked against FIELDS"),
     }
@@ -131,6 +163,15 @@ pub(super) fn expand(s: &Scenario, axes: &[Axis]) -> Result<Vec<GridPoint>, Prob
                 ),
             )),
             Some(&(_, kind)) => {
+                if axis.field.starts_with("verb_model.") && s.verb_model.is_none() {
+                    problems.push((
+                        at("field"),
+                        format!(
+                            "\"{}\" is swept, but the scenario has no verb_model",
+                            axis.field
+                        ),
+                    ));
+                }
                 if axis.values.is_empty() {
                     problems.push((at("values"), "a sweep axis needs at least one value".into()));
                 }
@@ -287,6 +328,57 @@ mod tests {
                 "population.memory".into(),
                 AxisValue::Name("PerRobot".into())
             )
+        );
+    }
+
+    fn verbs() -> Scenario {
+        let src = std::fs::read_to_string(
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper_verbs.ron"),
+        )
+        .expect("bundled scenario");
+        ron::from_str(&src).expect("bundled scenario parses")
+    }
+
+    #[test]
+    fn the_verb_model_is_swept_where_the_scenario_has_one() {
+        let axes = [
+            axis("verb_model.hidden", &[16.0, 64.0]),
+            axis("verb_model.learning_rate", &[0.002]),
+            Axis {
+                field: "verb_model.training".into(),
+                values: vec![AxisValue::Name("Online".into())],
+            },
+        ];
+        let points = expand(&verbs(), &axes).unwrap();
+        let models: Vec<_> = points
+            .iter()
+            .map(|(_, s)| {
+                let m = s.verb_model.as_ref().unwrap();
+                (m.hidden, m.learning_rate, m.training, m.epochs)
+            })
+            .collect();
+        let epochs = verbs().verb_model.unwrap().epochs;
+        assert_eq!(
+            models,
+            [
+                (16, 0.002, Training::Online, epochs),
+                (64, 0.002, Training::Online, epochs)
+            ]
+        );
+        let problems = expand(&base(), &axes).unwrap_err();
+        assert_eq!(problems.len(), 3, "{problems:?}");
+        assert_eq!(
+            problems[0].1,
+            "\"verb_model.hidden\" is swept, but the scenario has no verb_model"
+        );
+        let bad = Axis {
+            field: "verb_model.training".into(),
+            values: vec![AxisValue::Name("Every".into())],
+        };
+        let problems = expand(&verbs(), &[bad]).unwrap_err();
+        assert_eq!(
+            problems[0].1,
+            "verb_model.training takes one of AtEnd, Online, not Every"
         );
     }
 
