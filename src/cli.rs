@@ -281,7 +281,17 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
                 .iter()
                 .map(|p| (p.parameters.as_slice(), &p.setup))
                 .collect();
-            let report = summarize_points(&described, &results);
+            // Summaries walk the robots in parallel too, on as many threads as the runs.
+            let report = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads.unwrap_or(0))
+                .build()
+                .map_err(|e| {
+                    Error::Usage(format!(
+                        "cannot start {} threads: {e}",
+                        threads.unwrap_or(0)
+                    ))
+                })?
+                .install(|| summarize_points(&described, &results));
             write_outputs(&dir, &report)?;
             show(&human_summary(&report.summary));
             show(&format!(

@@ -6,6 +6,7 @@ use crate::experiment::{Batch, RobotResult};
 use crate::lexicon::WordKind;
 use crate::scenario::Setup;
 use crate::stats::{convergence, mean_sd, moving_average};
+use rayon::prelude::*;
 use serde::Serialize;
 
 /// Bins of the per-iteration histograms the reward quantiles are read from: quantiles are
@@ -130,7 +131,25 @@ pub struct CurvePass {
     pub convergence: Vec<Vec<Option<usize>>>,
 }
 
+/// Robots per chunk of the curve pass; chunks are walked in parallel.
+const CHUNK: usize = 512;
+
+/// Chunks walked side by side before their sums are added up, so that only this many
+/// chunks' curves are held at once.
+const WAVE: usize = 32;
+
+/// One chunk of robots walked: their moving averages (each robot's `iterations` values or
+/// fewer, one after another), their reward histograms added up, and their convergence times.
+struct Walked {
+    curves: Vec<f64>,
+    lengths: Vec<usize>,
+    histogram: Vec<u32>,
+    own: Vec<Vec<Option<usize>>>,
+}
+
 /// Walks every robot's moving-average curve once: its moments, histograms and convergence.
+/// Chunks of robots are walked in parallel; their sums are then added in robot order, so the
+/// result does not depend on the thread count.
 pub fn curves(setup: &Setup, robots: &[RobotResult], phases: &[(u32, u32)]) -> CurvePass {
     let iterations = setup.iterations as usize;
     let (lo, hi) = {
@@ -141,28 +160,57 @@ pub fn curves(setup: &Setup, robots: &[RobotResult], phases: &[(u32, u32)]) -> C
         let span = (hi - lo).max(f64::MIN_POSITIVE);
         (((v - lo) / span * BINS as f64) as usize).min(BINS - 1)
     };
+    let walk = |chunk: &[RobotResult]| {
+        let mut walked = Walked {
+            curves: Vec::with_capacity(chunk.len() * iterations),
+            lengths: Vec::with_capacity(chunk.len()),
+            histogram: vec![0u32; iterations * BINS],
+            own: Vec::with_capacity(chunk.len()),
+        };
+        let (mut rewards, mut ma) = (
+            Vec::with_capacity(iterations),
+            Vec::with_capacity(iterations),
+        );
+        for r in chunk {
+            rewards.clear();
+            rewards.extend(r.steps.iter().map(|s| s.reward));
+            moving_average(&rewards, setup.window as usize, &mut ma);
+            let curve = &ma[..ma.len().min(iterations)];
+            for (i, &v) in curve.iter().enumerate() {
+                walked.histogram[i * BINS + bin(v)] += 1;
+            }
+            walked.curves.extend_from_slice(curve);
+            walked.lengths.push(curve.len());
+            walked.own.push(
+                phases
+                    .iter()
+                    .map(|&(a, b)| convergence(&ma, a as usize, b as usize))
+                    .collect(),
+            );
+        }
+        walked
+    };
     let (mut sum, mut sum2) = (vec![0.0f64; iterations], vec![0.0f64; iterations]);
     let mut histogram = vec![0u32; iterations * BINS];
-    let (mut rewards, mut ma) = (
-        Vec::with_capacity(iterations),
-        Vec::with_capacity(iterations),
-    );
     let mut own = Vec::with_capacity(robots.len());
-    for r in robots {
-        rewards.clear();
-        rewards.extend(r.steps.iter().map(|s| s.reward));
-        moving_average(&rewards, setup.window as usize, &mut ma);
-        for (i, &v) in ma.iter().enumerate().take(iterations) {
-            sum[i] += v;
-            sum2[i] += v * v;
-            histogram[i * BINS + bin(v)] += 1;
+    let chunks: Vec<&[RobotResult]> = robots.chunks(CHUNK).collect();
+    for wave in chunks.chunks(WAVE) {
+        let walked: Vec<Walked> = wave.par_iter().map(|chunk| walk(chunk)).collect();
+        for w in walked {
+            let mut curves = w.curves.as_slice();
+            for &len in &w.lengths {
+                let (curve, rest) = curves.split_at(len);
+                for (i, &v) in curve.iter().enumerate() {
+                    sum[i] += v;
+                    sum2[i] += v * v;
+                }
+                curves = rest;
+            }
+            for (total, c) in histogram.iter_mut().zip(&w.histogram) {
+                *total += c;
+            }
+            own.extend(w.own);
         }
-        own.push(
-            phases
-                .iter()
-                .map(|&(a, b)| convergence(&ma, a as usize, b as usize))
-                .collect(),
-        );
     }
     let n = robots.len().max(1) as f64;
     let mean_sd = sum
@@ -301,4 +349,87 @@ pub fn population(
         })
         .collect();
     (summary, rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::world::{RobotId, Step};
+    use std::path::Path;
+
+    /// `robots` robots whose rewards follow a fixed pseudo-random pattern, some cut short.
+    fn robots(count: u32, iterations: usize) -> Vec<RobotResult> {
+        (0..count)
+            .map(|index| RobotResult {
+                id: RobotId { rep: 0, index },
+                steps: (0..iterations - (index as usize % 7))
+                    .map(|i| {
+                        let satisfied = (i * 31 + index as usize * 17) % 5 < 2 + i * 3 / iterations;
+                        Step {
+                            need: (i % 3) as u8,
+                            satisfied,
+                            reward: if satisfied { 1.0 } else { -1.0 },
+                        }
+                    })
+                    .collect(),
+                nouns: 0,
+                verbs: 0,
+                waits: 0,
+                words: Vec::new(),
+                table: None,
+                verb_model: None,
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_curve_pass_matches_one_robot_after_another_whatever_the_threads() {
+        let setup = crate::scenario::load(
+            &Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper_control.ron"),
+        )
+        .unwrap();
+        let iterations = setup.iterations as usize;
+        // More robots than one wave of chunks, and a last chunk that is not full.
+        let robots = robots((CHUNK * WAVE + CHUNK / 2 + 3) as u32, iterations);
+        let phases = [
+            (1, setup.iterations / 2),
+            (setup.iterations / 2 + 1, setup.iterations),
+        ];
+        let on = |threads| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| curves(&setup, &robots, &phases))
+        };
+        let (one, two) = (on(1), on(2));
+        assert_eq!(one.mean_sd, two.mean_sd);
+        assert_eq!(one.convergence, two.convergence);
+        assert_eq!(
+            (&one.quantiles.p10, &one.quantiles.p50, &one.quantiles.p90),
+            (&two.quantiles.p10, &two.quantiles.p50, &two.quantiles.p90)
+        );
+        // The same sums, robot after robot.
+        let (mut sum, mut sum2, mut count) = (vec![0.0; iterations], vec![0.0; iterations], 0);
+        let mut ma = Vec::new();
+        for (r, own) in robots.iter().zip(&one.convergence) {
+            let rewards: Vec<f32> = r.steps.iter().map(|s| s.reward).collect();
+            moving_average(&rewards, setup.window as usize, &mut ma);
+            for (i, &v) in ma.iter().enumerate() {
+                sum[i] += v;
+                sum2[i] += v * v;
+            }
+            let expected: Vec<Option<usize>> = phases
+                .iter()
+                .map(|&(a, b)| convergence(&ma, a as usize, b as usize))
+                .collect();
+            assert_eq!(own, &expected);
+            count += 1;
+        }
+        let n = f64::from(count);
+        let mean = round(sum[iterations / 2] / n, 6);
+        assert_eq!(one.mean_sd[iterations / 2].0, mean);
+        let var = (sum2[9] - n * (sum[9] / n).powi(2)) / (n - 1.0);
+        assert_eq!(one.mean_sd[9].1, round(var.sqrt(), 6));
+    }
 }
