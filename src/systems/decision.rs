@@ -1,5 +1,6 @@
 //! Decision and action stages: the robot picks what to do, and its gestures act on objects.
 
+use super::prefetch::ahead;
 use crate::lexicon::Gesture;
 use crate::motion::Scene as MotionScene;
 use crate::placement::Place;
@@ -45,6 +46,9 @@ pub fn decide(
         mut rng,
         mut intent,
     )| {
+        ahead(&*memory, usize::MAX);
+        ahead(affordance, usize::MAX);
+        ahead(repertoire, usize::MAX);
         let Some(need) = motivation.active.filter(|_| history.0.len() < iterations) else {
             intent.act = Act::Idle;
             return;
@@ -119,6 +123,7 @@ pub fn act(
         mut attempt,
         mut workspace,
     )| {
+        ahead(surroundings, usize::MAX);
         *attempt = match intent.act {
             Act::Gesture(gesture, target) => {
                 // What the arm can do, whatever the robot judged.

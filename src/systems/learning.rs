@@ -1,5 +1,6 @@
 //! Outcome and learning stages of the robot, and the metrics record.
 
+use super::prefetch::ahead;
 use crate::expression::Feeling;
 use crate::lexicon::WordKind;
 use crate::robot::{Act, acquire, credit_name};
@@ -31,6 +32,7 @@ pub fn settle(
         exchange,
         mut feedback,
     )| {
+        ahead(surroundings, usize::MAX);
         if exchange.waiting {
             *feedback = Feedback::default();
             return;
@@ -94,6 +96,9 @@ pub fn learn(
         mut affordance,
         mut naming,
     )| {
+        ahead(&*naming, usize::MAX);
+        ahead(&*affordance, usize::MAX);
+        ahead(&*memory, usize::MAX);
         let (Some(need), Act::Say(_) | Act::Gesture(..)) = (motivation.active, intent.act) else {
             return;
         };

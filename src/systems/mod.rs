@@ -22,6 +22,7 @@ mod learning;
 mod motivation;
 mod perception;
 mod placement;
+mod prefetch;
 mod table;
 mod verbs;
 
