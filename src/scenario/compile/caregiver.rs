@@ -1,0 +1,101 @@
+//! The caregiver: its parameters, and each condition's gestures and presence schedule.
+
+use super::{Problems, check, duplicates};
+use crate::caregiver::{PresenceChange, PresenceSchedule};
+use crate::rng::name_key;
+use crate::scenario::locate::Step::{Field, Index};
+use crate::scenario::setup::ConditionSetup;
+use crate::scenario::{Presence, Scenario};
+
+/// Checks `caregiver`.
+pub(super) fn validate(s: &Scenario, p: &mut Problems) {
+    let c = &s.caregiver;
+    let at = |f| vec![Field("caregiver"), Field(f)];
+    check(p, c.h >= 1.0 && c.h.is_finite(), at("h"), || {
+        format!("h must be at least 1, not {}", c.h)
+    });
+    check(p, c.gesture_prior.is_finite(), at("gesture_prior"), || {
+        "gesture_prior must be finite".into()
+    });
+    check(
+        p,
+        c.label.contains("{verb}") && c.label.contains("{object}"),
+        at("label"),
+        || format!("label \"{}\" must contain {{verb}} and {{object}}", c.label),
+    );
+}
+
+/// Checks `conditions`; returns each condition as worlds play it.
+pub(super) fn conditions(s: &Scenario, p: &mut Problems) -> Vec<ConditionSetup> {
+    check(
+        p,
+        !s.conditions.is_empty(),
+        vec![Field("conditions")],
+        || "at least one condition is required".into(),
+    );
+    for (i, name) in duplicates(s.conditions.iter().map(|c| c.name.as_str())) {
+        p.push((
+            vec![Field("conditions"), Index(i), Field("name")],
+            format!("condition \"{name}\" is listed twice"),
+        ));
+    }
+    let mut conditions = Vec::new();
+    for (i, cond) in s.conditions.iter().enumerate() {
+        let at = |f| vec![Field("conditions"), Index(i), Field(f)];
+        check(p, !cond.name.is_empty(), at("name"), || {
+            "a condition needs a name".into()
+        });
+        let mut gestures = cond.gestures.clone();
+        gestures.sort();
+        gestures.dedup();
+        check(
+            p,
+            gestures.len() == cond.gestures.len(),
+            at("gestures"),
+            || "a gesture is listed twice".into(),
+        );
+        let mut present = cond.initially_present;
+        let mut last = 0;
+        let mut changes = Vec::new();
+        for (k, change) in cond.presence.iter().enumerate() {
+            let (at_iter, now) = match *change {
+                Presence::Leave { at } => (at, false),
+                Presence::Return { at } => (at, true),
+            };
+            let here = vec![Field("conditions"), Index(i), Field("presence"), Index(k)];
+            if now == present {
+                p.push((
+                    here,
+                    format!(
+                        "the caregiver is already {} before iteration {at_iter}",
+                        if now { "present" } else { "absent" }
+                    ),
+                ));
+            } else if at_iter <= last || i64::from(at_iter) > s.iterations || at_iter < 1 {
+                p.push((
+                    here,
+                    format!(
+                        "iteration {at_iter} must be after {last} and within 1..={}",
+                        s.iterations
+                    ),
+                ));
+            }
+            present = now;
+            last = at_iter;
+            changes.push(PresenceChange {
+                at: at_iter,
+                present: now,
+            });
+        }
+        conditions.push(ConditionSetup {
+            name: cond.name.clone(),
+            key: name_key(&cond.name),
+            gestures: cond.gestures.clone(),
+            presence: PresenceSchedule {
+                initially_present: cond.initially_present,
+                changes,
+            },
+        });
+    }
+    conditions
+}

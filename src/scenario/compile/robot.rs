@@ -1,0 +1,210 @@
+//! The robot: its body (a URDF), its eyes and antennas, its arm's dynamics and its learning
+//! parameters.
+
+use super::{Problems, check};
+use crate::expression::{Feeling, antennas};
+use crate::kinematics::{Body, BodyError};
+use crate::motion::Arm;
+use crate::scenario::locate::Step::Field;
+use crate::scenario::{Object, Robot, Scenario};
+use crate::stereo::{ReachByEye, StereoRig, looking_at};
+use glam::{DVec3, Vec3};
+use std::path::Path;
+
+/// What the robot's body gives the world, each `None` where the body lacks it (and a problem
+/// says so).
+pub(super) struct Embodiment {
+    /// The body and its arm.
+    pub arm: Option<(Body, Arm)>,
+    /// The cameras and the arm's reach.
+    pub eyes: Option<ReachByEye>,
+    /// The antennas' trajectory for each feeling.
+    pub expressions: Option<[Vec<[f64; 2]>; 2]>,
+}
+
+/// Checks `robot`, loading its body from the file it names (relative to `scenario_path`).
+pub(super) fn validate(s: &Scenario, scenario_path: &Path, p: &mut Problems) -> Embodiment {
+    let r = &s.robot;
+    let at = |f| vec![Field("robot"), Field(f)];
+    let arm = load_arm(r, scenario_path, p);
+    let eyes = arm
+        .as_ref()
+        .and_then(|(body, arm)| eyes(r, body, arm, &s.objects, p));
+    let expressions = arm.as_ref().and_then(|(body, _)| {
+        let limits = |name: &str| {
+            let joint = &body.joints[body.joint(name).ok()?];
+            Some((joint.lower, joint.upper))
+        };
+        match (limits(&r.antennas.0), limits(&r.antennas.1)) {
+            (Some(left), Some(right)) => {
+                Some(Feeling::ALL.map(|f| antennas(f, [left, right], r.trajectory_steps as usize)))
+            }
+            _ => {
+                p.push((
+                    at("antennas"),
+                    format!(
+                        "the body has no joint \"{}\" or \"{}\"",
+                        r.antennas.0, r.antennas.1
+                    ),
+                ));
+                None
+            }
+        }
+    });
+    check(
+        p,
+        r.pixel_noise >= 0.0 && r.pixel_noise.is_finite(),
+        at("pixel_noise"),
+        || format!("pixel_noise is a standard deviation, not {}", r.pixel_noise),
+    );
+    check(p, r.trajectory_steps >= 2, at("trajectory_steps"), || {
+        "trajectory_steps must be at least 2".into()
+    });
+    let d = &r.dynamics;
+    for (f, v) in [
+        ("dt", d.dt),
+        ("stiffness", d.stiffness),
+        ("damping", d.damping),
+        ("object_half_size", d.object_half_size),
+        ("object_mass", d.object_mass),
+        ("grasp_radius", d.grasp_radius),
+        ("spacing", d.spacing),
+    ] {
+        check(
+            p,
+            v > 0.0 && v.is_finite(),
+            vec![Field("robot"), Field("dynamics"), Field(f)],
+            || format!("{f} must be positive, not {v}"),
+        );
+    }
+    check(
+        p,
+        d.gripper.0 != d.gripper.1 && d.gripper.0.is_finite() && d.gripper.1.is_finite(),
+        vec![Field("robot"), Field("dynamics"), Field("gripper")],
+        || "gripper is (open, closed), two different angles".into(),
+    );
+    for (f, v) in [
+        ("steps_per_sample", d.steps_per_sample),
+        ("solver_iterations", d.solver_iterations),
+        ("approach_steps", d.approach_steps),
+    ] {
+        check(
+            p,
+            v >= 1,
+            vec![Field("robot"), Field("dynamics"), Field(f)],
+            || format!("{f} must be at least 1"),
+        );
+    }
+    check(p, r.h >= 1.0 && r.h.is_finite(), at("h"), || {
+        format!("h must be at least 1, not {}", r.h)
+    });
+    check(p, (0.0..=1.0).contains(&r.epsilon), at("epsilon"), || {
+        format!("epsilon is a probability, not {}", r.epsilon)
+    });
+    check(
+        p,
+        r.initial_q.0 <= r.initial_q.1 && r.initial_q.0.is_finite() && r.initial_q.1.is_finite(),
+        at("initial_q"),
+        || "initial_q is (min, max) with min <= max".into(),
+    );
+    for (f, v) in [
+        ("affordance_rate", r.affordance_rate),
+        ("naming_rate", r.naming_rate),
+    ] {
+        check(p, v > 0.0 && v.is_finite(), at(f), || {
+            format!("{f} must be positive, not {v}")
+        });
+    }
+    for (f, v) in [
+        ("new_word_q", r.new_word_q),
+        ("reward_success", r.reward_success),
+        ("reward_failure", r.reward_failure),
+    ] {
+        check(p, v.is_finite(), at(f), || format!("{f} must be finite"));
+    }
+    Embodiment {
+        arm,
+        eyes,
+        expressions,
+    }
+}
+
+/// The robot's eyes: its two camera links at the zero pose, turned toward the middle of its
+/// table; the arm's reach is the shoulder-to-tip distance with every joint at zero.
+fn eyes(
+    r: &Robot,
+    body: &Body,
+    arm: &Arm,
+    objects: &[Object],
+    p: &mut Problems,
+) -> Option<ReachByEye> {
+    let camera = |name: &str| {
+        let link = body.link(name)?;
+        Some(body.forward(&body.chain_to(link), &[]).translation)
+    };
+    let (Some(left), Some(right)) = (camera(&r.cameras.0), camera(&r.cameras.1)) else {
+        p.push((
+            vec![Field("robot"), Field("cameras")],
+            format!(
+                "the body has no camera link \"{}\" or \"{}\"",
+                r.cameras.0, r.cameras.1
+            ),
+        ));
+        return None;
+    };
+    let table = objects
+        .iter()
+        .map(|o| Vec3::from(o.position).as_dvec3())
+        .sum::<DVec3>()
+        / objects.len().max(1) as f64;
+    let (shoulder, reach) = body.reach(&arm.chain)?;
+    Some(ReachByEye {
+        rig: StereoRig::reachy(looking_at(left, right, table)),
+        noise: r.pixel_noise,
+        shoulder: body.joint_origin(shoulder),
+        reach,
+    })
+}
+
+/// The robot's body and arm, from the URDF the scenario names (relative to the scenario file).
+fn load_arm(r: &Robot, scenario_path: &Path, p: &mut Problems) -> Option<(Body, Arm)> {
+    let path = scenario_path
+        .parent()
+        .unwrap_or(Path::new(""))
+        .join(&r.body);
+    let text = match std::fs::read_to_string(&path) {
+        Ok(text) => text,
+        Err(e) => {
+            p.push((
+                vec![Field("robot"), Field("body")],
+                format!("cannot read the robot description {}: {e}", path.display()),
+            ));
+            return None;
+        }
+    };
+    let body = match Body::from_urdf(&text) {
+        Ok(body) => body,
+        Err(e) => {
+            p.push((
+                vec![Field("robot"), Field("body")],
+                format!("{}: {e}", path.display()),
+            ));
+            return None;
+        }
+    };
+    match Arm::new(&body, &r.arm_tip, &r.gripper) {
+        Ok(arm) => Some((body, arm)),
+        Err(e) => {
+            let field = if matches!(e, BodyError::NoLink(_)) {
+                "arm_tip"
+            } else {
+                "gripper"
+            };
+            p.push((
+                vec![Field("robot"), Field(field)],
+                format!("{}: {e}", path.display()),
+            ));
+            None
+        }
+    }
+}

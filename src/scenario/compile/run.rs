@@ -1,0 +1,38 @@
+//! The run's size: its name, repetitions, iterations and averaging window.
+
+use super::{Problems, check};
+use crate::scenario::Scenario;
+use crate::scenario::locate::Step::Field;
+
+/// Checks `name`, `reps`, `iterations` and `window`.
+pub(super) fn validate(s: &Scenario, p: &mut Problems) {
+    check(p, !s.name.trim().is_empty(), vec![Field("name")], || {
+        "the scenario needs a name".into()
+    });
+    check(
+        p,
+        (1..=1_000_000).contains(&s.reps),
+        vec![Field("reps")],
+        || format!("reps must be between 1 and 1000000, not {}", s.reps),
+    );
+    check(p, s.iterations >= 1, vec![Field("iterations")], || {
+        format!("iterations must be at least 1, not {}", s.iterations)
+    });
+    check(
+        p,
+        s.iterations <= 10_000_000,
+        vec![Field("iterations")],
+        || "iterations must be at most 10000000".into(),
+    );
+    check(
+        p,
+        s.window >= 1 && s.window <= s.iterations.max(1),
+        vec![Field("window")],
+        || {
+            format!(
+                "window must be between 1 and iterations ({}), not {}",
+                s.iterations, s.window
+            )
+        },
+    );
+}
