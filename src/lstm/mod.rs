@@ -8,6 +8,7 @@
 //! call to call, so they allocate only when a batch is larger than any before.
 
 mod activation;
+mod cell;
 mod gemm;
 mod pass;
 
