@@ -256,6 +256,12 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
                 .map(|s| s.conditions.len() as u64 * u64::from(s.reps))
                 .sum();
             let reps_done = std::sync::atomic::AtomicU64::new(0);
+            let no_threads = |e: rayon::ThreadPoolBuildError| {
+                Error::Usage(format!(
+                    "cannot start {} threads: {e}",
+                    threads.unwrap_or(0)
+                ))
+            };
             let started = Instant::now();
             let finished = |f: experiment::Finished| {
                 log.record(&points[f.point], f.condition, f.batch);
@@ -268,12 +274,7 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
             };
             let results =
                 experiment::run_points(&setups, threads.unwrap_or(0), &|n| bar.inc(n), &finished)
-                    .map_err(|e| {
-                    Error::Usage(format!(
-                        "cannot start {} threads: {e}",
-                        threads.unwrap_or(0)
-                    ))
-                })?;
+                    .map_err(no_threads)?;
             let elapsed = started.elapsed();
             bar.finish_and_clear();
             log.finish()?;
@@ -285,12 +286,7 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
             let report = rayon::ThreadPoolBuilder::new()
                 .num_threads(threads.unwrap_or(0))
                 .build()
-                .map_err(|e| {
-                    Error::Usage(format!(
-                        "cannot start {} threads: {e}",
-                        threads.unwrap_or(0)
-                    ))
-                })?
+                .map_err(no_threads)?
                 .install(|| summarize_points(&described, &results));
             write_outputs(&dir, &report)?;
             show(&human_summary(&report.summary));

@@ -46,9 +46,9 @@ pub fn decide(
         mut rng,
         mut intent,
     )| {
-        ahead(&*memory, usize::MAX);
-        ahead(affordance, usize::MAX);
-        ahead(repertoire, usize::MAX);
+        ahead(&*memory);
+        ahead(affordance);
+        ahead(repertoire);
         let Some(need) = motivation.active.filter(|_| history.0.len() < iterations) else {
             intent.act = Act::Idle;
             return;
@@ -123,7 +123,7 @@ pub fn act(
         mut attempt,
         mut workspace,
     )| {
-        ahead(surroundings, usize::MAX);
+        ahead(surroundings);
         *attempt = match intent.act {
             Act::Gesture(gesture, target) => {
                 // What the arm can do, whatever the robot judged.

@@ -32,7 +32,7 @@ pub fn settle(
         exchange,
         mut feedback,
     )| {
-        ahead(surroundings, usize::MAX);
+        ahead(surroundings);
         if exchange.waiting {
             *feedback = Feedback::default();
             return;
@@ -96,9 +96,9 @@ pub fn learn(
         mut affordance,
         mut naming,
     )| {
-        ahead(&*naming, usize::MAX);
-        ahead(&*affordance, usize::MAX);
-        ahead(&*memory, usize::MAX);
+        ahead(&*naming);
+        ahead(&*affordance);
+        ahead(&*memory);
         let (Some(need), Act::Say(_) | Act::Gesture(..)) = (motivation.active, intent.act) else {
             return;
         };

@@ -11,16 +11,16 @@
 /// Rows ahead of the current one whose values are fetched.
 const AHEAD: usize = 6;
 
-/// Hints the cache to fetch the first `bytes` bytes of the value [`AHEAD`] rows after `item`
-/// in its column (at most the value's size).
+/// Hints the cache to fetch the value [`AHEAD`] rows after `item` in its column, every line
+/// of it.
 #[inline(always)]
-pub(super) fn ahead<T>(item: &T, bytes: usize) {
+pub(super) fn ahead<T>(item: &T) {
     #[cfg(target_arch = "x86_64")]
     {
         use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
         let size = std::mem::size_of::<T>();
         let next = (item as *const T).cast::<i8>().wrapping_add(AHEAD * size);
-        for offset in (0..bytes.min(size)).step_by(64) {
+        for offset in (0..size).step_by(64) {
             // SAFETY: a prefetch is a hint that neither reads into the program nor faults, for
             // any address; `_mm_prefetch` is unsafe only for its target feature, SSE, which
             // every x86_64 has.
@@ -28,5 +28,5 @@ pub(super) fn ahead<T>(item: &T, bytes: usize) {
         }
     }
     #[cfg(not(target_arch = "x86_64"))]
-    let _ = (item, bytes);
+    let _ = item;
 }
