@@ -20,6 +20,8 @@ pub enum Role {
     Verbs = 4,
     /// A robot's eyes: the noise of its stereo images.
     Vision = 5,
+    /// The proto-words a robot is born with, when each robot draws its own.
+    Babble = 6,
 }
 
 /// One step of SplitMix64, a well-mixed bijection of `u64`.

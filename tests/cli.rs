@@ -89,7 +89,7 @@ fn unknown_field() {
 fn missing_required_field() {
     let dir = tempfile::tempdir().unwrap();
     let path = variant(dir.path(), "missing.ron", "    iterations: 300,\n", "");
-    assert_rejected(&path, "55:1", "missing field named `iterations`");
+    assert_rejected(&path, "56:1", "missing field named `iterations`");
 }
 
 #[test]
@@ -136,6 +136,17 @@ fn bad_dynamics() {
         std::fs::write(&path, src.replace(from, to)).unwrap();
         assert_rejected(&path, at, words);
     }
+}
+
+#[test]
+fn robots_born_with_more_proto_words_than_there_are() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = variant(dir.path(), "babbles.ron", "babbles: 0,", "babbles: 11,");
+    assert_rejected(
+        &path,
+        "31:18",
+        "babbles draws each robot's proto-words from the 10 in proto_words, not 11",
+    );
 }
 
 #[test]
@@ -596,11 +607,11 @@ fn a_bad_sweep_field_is_located() {
     for (values, message) in [
         (
             "values: [Shared, Sharde]",
-            "66:59: population.memory takes one of Shared, PerRobot, not Sharde",
+            "67:59: population.memory takes one of Shared, PerRobot, not Sharde",
         ),
         (
             "values: [Shared, (1, 2)]",
-            "66:64: a sweep value is a number",
+            "67:64: a sweep value is a number",
         ),
     ] {
         let bad_name = bundled("scenarios/population_caregiver_load.ron").replace(
@@ -616,6 +627,21 @@ fn a_bad_sweep_field_is_located() {
             text(&out.stderr)
         );
     }
+    let too_many = bundled("scenarios/population_caregiver_load.ron").replace(
+        "field: \"population.robots_per_caregiver\", values: [1, 2, 5, 10, 20]",
+        "field: \"robot.babbles\", values: [3, 11]",
+    );
+    std::fs::write(&path, too_many).unwrap();
+    let out = motorlex(&["check", path.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out.stderr).starts_with(&format!(
+            "{}:34:18: at sweep point robot.babbles = 11: babbles draws",
+            path.display()
+        )),
+        "{}",
+        text(&out.stderr)
+    );
     let no_model = bundled("scenarios/population_caregiver_load.ron").replace(
         "field: \"population.robots_per_caregiver\", values: [1, 2, 5, 10, 20]",
         "field: \"verb_model.hidden\", values: [16]",
@@ -625,7 +651,7 @@ fn a_bad_sweep_field_is_located() {
     assert_eq!(out.status.code(), Some(2));
     assert!(
         text(&out.stderr).starts_with(&format!(
-            "{}:66:21: \"verb_model.hidden\" is swept, but the scenario has no verb_model",
+            "{}:67:21: \"verb_model.hidden\" is swept, but the scenario has no verb_model",
             path.display()
         )),
         "{}",

@@ -3,6 +3,7 @@
 use motorlex::caregiver::CaregiverMemory;
 use motorlex::experiment;
 use motorlex::report::summarize;
+use motorlex::robot::Arm;
 use motorlex::scenario::{self, Setup};
 use motorlex::world::{new_world, schedule, snapshot, spawn_rep};
 use std::path::Path;
@@ -291,9 +292,11 @@ fn an_object_beyond_the_arm_cannot_be_taken() {
     }
 }
 
-/// Two robots per caregiver who babble three proto-words and are never told names, with
-/// the caregiver's memory shared or per robot; the mean curve's convergence iteration.
-fn babble_convergence(memory: &str) -> f64 {
+/// Two robots per caregiver who babble and are never told names, with the caregiver's memory
+/// shared or per robot; the mean curve's convergence iteration over `reps` reps. The robots
+/// babble the first `pool` of the control scenario's proto-words, each born with `babbles`
+/// of them (0: all), and their bandit's h is `h`.
+fn babble_convergence(memory: &str, pool: usize, babbles: u32, h: f32, reps: u32) -> f64 {
     let line = format!(
         "population: Population(robots: 2, caregivers: 1, memory: {memory}, table: PerRobot),"
     );
@@ -301,14 +304,15 @@ fn babble_convergence(memory: &str) -> f64 {
         .unwrap()
         .replace("population: Population(robots: 1, caregivers: 1),", &line)
         .replace(
-            r#""daba", "paba", "bada", "bama", "babe", "waba", "wama""#,
-            "",
+            "babbles: 0,\n        h: 4.0,",
+            &format!("babbles: {babbles},\n        h: {h:?},"),
         )
         .replace("names_objects: true,", "names_objects: false,");
     let mut setup =
         scenario::parse(Path::new("scenarios/babble.ron"), &src).expect("valid scenario");
-    setup.reps = 150;
-    assert_eq!(setup.proto_words.len(), 3);
+    setup.proto_words.truncate(pool);
+    setup.reps = reps;
+    assert_eq!((setup.robot.babbles, setup.robot.h), (babbles, h));
     let setup = Arc::new(setup);
     let results = experiment::run(&setup, setup.reps, 2, &|_| ()).unwrap();
     let report = summarize(&setup, setup.reps, &results);
@@ -319,17 +323,80 @@ fn babble_convergence(memory: &str) -> f64 {
 
 #[test]
 fn a_shared_caregiver_memory_is_a_convention_that_speeds_two_babbling_robots() {
-    // Both robots' words for different needs collide in one shared memory (three words,
-    // three needs), so each robot's successes teach the caregiver meanings that fail the
-    // other. Yet the robots' bandits follow the caregiver's meanings faster than two
-    // separate memories each settle with one robot: in this model the shared caregiver
-    // works as a convention, and interference does not slow convergence.
-    let shared = babble_convergence("Shared");
-    let separate = babble_convergence("PerRobot");
+    // Both robots babble the same three proto-words, and their words for different needs
+    // collide in one shared memory (three words, three needs), so each robot's successes
+    // teach the caregiver meanings that fail the other. Yet the robots' bandits follow the
+    // caregiver's meanings faster than two separate memories each settle with one robot:
+    // with the same words, the shared caregiver works as a convention.
+    let shared = babble_convergence("Shared", 3, 0, 4.0, 150);
+    let separate = babble_convergence("PerRobot", 3, 0, 4.0, 150);
     assert!(
         shared + 10.0 < separate,
         "shared memory converges at {shared}, separate ones at {separate}"
     );
+}
+
+#[test]
+fn a_shared_caregiver_memory_slows_two_robots_born_with_their_own_words() {
+    // Each robot is born with three of six proto-words, so the two share one or two words
+    // and mean by them what each happened to settle on. With a shared memory a common word
+    // can serve only one meaning, and robots committed to theirs (h = 20: a word that worked
+    // is worth 20, and a few failures do not displace it) pull the caregiver back and forth.
+    // 500 reps (1,000 robots a side); seeds 1 to 4 gave 118 to 123 shared, 111 to 112
+    // separate.
+    let shared = babble_convergence("Shared", 6, 3, 20.0, 500);
+    let separate = babble_convergence("PerRobot", 6, 3, 20.0, 500);
+    assert!(
+        shared > separate + 4.0,
+        "shared memory converges at {shared}, separate ones at {separate}"
+    );
+}
+
+#[test]
+fn each_robot_can_be_born_with_its_own_proto_words() {
+    let words = |babbles: u32, rep: u32| -> Vec<Vec<motorlex::lexicon::WordId>> {
+        let setup = control_with("population: Population(robots: 12, caregivers: 3),", 1);
+        let mut setup = (*setup).clone();
+        setup.robot.babbles = babbles;
+        let mut world = new_world(Arc::new(setup), 0);
+        spawn_rep(&mut world, rep);
+        snapshot(&mut world)
+            .robots
+            .iter()
+            .map(|r| {
+                assert_eq!(
+                    r.memory.0.table().arms(),
+                    r.repertoire.0.len(),
+                    "a column per arm"
+                );
+                r.repertoire
+                    .0
+                    .iter()
+                    .map(|arm| match arm {
+                        Arm::Word(w) => *w,
+                        Arm::Gesture(g) => panic!("no gestures in words_only, got {g:?}"),
+                    })
+                    .collect()
+            })
+            .collect()
+    };
+    let pool = control_with("", 1).proto_words.clone();
+    assert_eq!(pool.len(), 10);
+    // Every robot has all ten when none draws its own.
+    assert!(words(0, 0).iter().all(|w| *w == pool));
+    let drawn = words(3, 0);
+    for w in &drawn {
+        assert_eq!(w.len(), 3, "{w:?}");
+        assert!(w.windows(2).all(|p| p[0] < p[1]), "in pool order: {w:?}");
+        assert!(w.iter().all(|x| pool.contains(x)), "{w:?}");
+    }
+    assert!(
+        drawn.iter().any(|w| *w != drawn[0]),
+        "robots draw their own: {drawn:?}"
+    );
+    // The draw is each robot's own stream: the same again, and another in another rep.
+    assert_eq!(words(3, 0), drawn);
+    assert_ne!(words(3, 1), drawn);
 }
 
 #[test]

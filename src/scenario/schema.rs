@@ -246,6 +246,9 @@ pub struct Robot {
     pub physics: Physics,
     /// Parameters of `dynamic` physics.
     pub dynamics: Dynamics,
+    /// Proto-words each robot is born with: its own random draw of this many from
+    /// `proto_words` (0..=proto_words; 0: all of them, the same for every robot).
+    pub babbles: u32,
     /// The bandit's h of Eq. 2 (>= 1): values converge to h times the reward.
     pub h: f32,
     /// Probability of a uniformly random word or gesture instead of the greedy one (0..=1).
@@ -279,6 +282,7 @@ impl Default for Robot {
             antennas: ("l_antenna_joint".to_owned(), "r_antenna_joint".to_owned()),
             physics: Physics::Kinematic,
             dynamics: Dynamics::default(),
+            babbles: 0,
             h: 4.0,
             epsilon: 0.0,
             initial_q: (0.0, 1.0),

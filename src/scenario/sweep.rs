@@ -48,13 +48,14 @@ const SCOPES: &[&str] = &["Shared", "PerRobot"];
 const TRAININGS: &[&str] = &["AtEnd", "Online"];
 
 /// The fields a sweep can vary, and the values each takes.
-pub const FIELDS: [(&str, Kind); 22] = [
+pub const FIELDS: [(&str, Kind); 23] = [
     ("population.robots", Kind::Whole),
     ("population.caregivers", Kind::Whole),
     ("population.robots_per_caregiver", Kind::Whole),
     ("population.capacity", Kind::Whole),
     ("population.memory", Kind::Choice(SCOPES)),
     ("population.table", Kind::Choice(SCOPES)),
+    ("robot.babbles", Kind::Whole),
     ("robot.h", Kind::Real),
     ("robot.epsilon", Kind::Real),
     ("robot.new_word_q", Kind::Real),
@@ -110,6 +111,7 @@ fn apply(s: &mut Scenario, field: &str, value: &AxisValue) {
                 Table::PerRobot
             }
         }
+        "robot.babbles" => s.robot.babbles = whole,
         "robot.h" => s.robot.h = number as f32,
         "robot.epsilon" => s.robot.epsilon = number as f32,
         "robot.new_word_q" => s.robot.new_word_q = number as f32,

@@ -3,7 +3,7 @@
 use super::components::*;
 use crate::bandit::ContextualBandit;
 use crate::caregiver::{CaregiverMemory, CaregiverMind};
-use crate::lexicon::{Gesture, WordSet};
+use crate::lexicon::{Gesture, WordId, WordSet};
 use crate::lms::Lms;
 use crate::lstm::{Adam, Shape};
 use crate::motion::Scene as MotionScene;
@@ -32,6 +32,19 @@ pub fn reserve_histories(world: &mut World) {
 /// so that a caregiver's robots also lie together in memory.
 pub fn attended_by(robot: u32, robots: u32, caregivers: u32) -> usize {
     (u64::from(robot) * u64::from(caregivers) / u64::from(robots.max(1))) as usize
+}
+
+/// The proto-words robot `index` of repetition `rep` is born with, in `proto_words` order, when
+/// each robot draws its own (`robot.babbles` of them); `None` when every robot has them all.
+fn born_with(setup: &Setup, condition: u64, rep: u32, index: u32) -> Option<Vec<WordId>> {
+    let (pool, drawn) = (setup.proto_words.len(), setup.robot.babbles as usize);
+    if drawn == 0 || drawn >= pool {
+        return None;
+    }
+    let mut rng = stream(setup.seed, condition, rep, Role::Babble, index);
+    let mut picked = rand::seq::index::sample(&mut rng, pool, drawn).into_vec();
+    picked.sort_unstable();
+    Some(picked.into_iter().map(|i| setup.proto_words[i]).collect())
 }
 
 /// An empty world playing condition `condition` of `setup`, with its resources.
@@ -105,24 +118,29 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                 .id()
         })
         .collect();
-    let arms: Vec<Arm> = setup
-        .proto_words
-        .iter()
-        .map(|&w| Arm::Word(w))
-        .chain(
-            Gesture::ALL
-                .into_iter()
-                .filter(|g| condition.gestures.contains(g))
-                .map(Arm::Gesture),
-        )
+    let gestures: Vec<Arm> = Gesture::ALL
+        .into_iter()
+        .filter(|g| condition.gestures.contains(g))
+        .map(Arm::Gesture)
         .collect();
-    let capacity = arms.len() + setup.objects.len();
-    // Room for a context per need with and without the caregiver: the usual number.
-    let mut memory = ContextualBandit::new(arms.len(), capacity);
-    memory.reserve(2 * setup.needs.len());
-    // Room for every noun, so that acquiring one never reallocates.
-    let mut repertoire = Arms::with_capacity(capacity);
-    repertoire.extend_from_slice(&arms);
+    let capacity = setup.proto_words.len() + gestures.len() + setup.objects.len();
+    // Every robot's Q-table and arms, for its proto-words (robot by robot if each draws its
+    // own) and gestures.
+    let learner = |words: &[WordId]| {
+        let arms: Vec<Arm> = words
+            .iter()
+            .map(|&w| Arm::Word(w))
+            .chain(gestures.iter().copied())
+            .collect();
+        // Room for a context per need with and without the caregiver: the usual number.
+        let mut memory = ContextualBandit::new(arms.len(), capacity);
+        memory.reserve(2 * setup.needs.len());
+        // Room for every noun, so that acquiring one never reallocates.
+        let mut repertoire = Arms::with_capacity(capacity);
+        repertoire.extend_from_slice(&arms);
+        (memory, repertoire)
+    };
+    let innate = learner(&setup.proto_words);
     let features = setup.sight.stride;
     let words = setup.dictionary.len();
     // Proto-words and nouns are interned first, so the naming outputs are word ids 0..utterable.
@@ -134,6 +152,10 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
         .map(|index| {
             let objects = shared.clone().unwrap_or_else(|| table(world, Some(index)));
             let eyes = first_look(setup, reachable, condition.key, rep, index);
+            let (memory, repertoire) = match born_with(setup, condition.key, rep, index) {
+                Some(words) => learner(&words),
+                None => innate.clone(),
+            };
             let robot = world
                 .spawn((
                     (
@@ -163,8 +185,8 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                         },
                     ),
                     (
-                        Memory(memory.clone()),
-                        Repertoire(repertoire.clone()),
+                        Memory(memory),
+                        Repertoire(repertoire),
                         Lexicon(WordSet::with_words(words)),
                         Affordance(Lms::new(
                             features,

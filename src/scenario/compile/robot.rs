@@ -95,6 +95,18 @@ pub(super) fn validate(s: &Scenario, scenario_path: &Path, p: &mut Problems) -> 
             || format!("{f} must be at least 1"),
         );
     }
+    check(
+        p,
+        r.babbles as usize <= s.proto_words.len(),
+        at("babbles"),
+        || {
+            format!(
+                "babbles draws each robot's proto-words from the {} in proto_words, not {}",
+                s.proto_words.len(),
+                r.babbles
+            )
+        },
+    );
     check(p, r.h >= 1.0 && r.h.is_finite(), at("h"), || {
         format!("h must be at least 1, not {}", r.h)
     });
