@@ -4,8 +4,8 @@ use crate::motivation::draw_need;
 use crate::rng::{Role, stream};
 use crate::scenario::Pairing;
 use crate::world::{
-    CaredBy, CaregiverId, Clock, Drive, Feedback, Motivation, Need, Needs, Presence, RobotId,
-    Rules, Stream, Threading, attended_by,
+    CaredBy, CaregiverId, Clock, Feedback, Motivation, Presence, RobotId, Rules, Stream, Threading,
+    attended_by,
 };
 use bevy_ecs::prelude::*;
 use rand::seq::SliceRandom;
@@ -25,35 +25,17 @@ pub fn update_presence(clock: Res<Clock>, mut caregivers: Query<&mut Presence>) 
     }
 }
 
-/// Draws a new need, uniformly, for every robot whose need was satisfied (or that has none),
-/// and sets the drive of its need entities.
+/// Draws a new need, uniformly, for every robot whose need was satisfied (or that has none).
+/// The drives of its need entities follow (see [`Motivation::drive`]).
 pub fn draw_needs(
     rules: Res<Rules>,
     threading: Res<Threading>,
-    mut robots: Query<(&mut Motivation, &Feedback, &mut Stream, &Needs)>,
-    needs: Query<(&Need, &mut Drive)>,
+    mut robots: Query<(&mut Motivation, &Feedback, &mut Stream)>,
 ) {
     let count = rules.setup.needs.len();
-    each!(threading, robots, |(
-        mut motivation,
-        feedback,
-        mut rng,
-        my_needs,
-    )| {
-        if motivation.active.is_some() && !feedback.satisfied {
-            return;
-        }
-        let active = draw_need(count, &mut rng.0) as u8;
-        let previous = motivation.active.replace(active);
-        // Only the need that stops and the need that starts change their drive.
-        for (index, level) in [(previous, 0.0), (Some(active), 1.0)] {
-            let entity = index.and_then(|i| my_needs.collection().get(usize::from(i)).copied());
-            // SAFETY: a need entity is linked to exactly one robot (`NeedOf` is a relationship),
-            // so no two robots, whichever threads visit them, reach the same `Drive`.
-            if let Some(Ok((need, mut drive))) = entity.map(|e| unsafe { needs.get_unchecked(e) }) {
-                debug_assert_eq!(Some(need.index), index);
-                drive.0 = level;
-            }
+    each!(threading, robots, |(mut motivation, feedback, mut rng)| {
+        if motivation.active.is_none() || feedback.satisfied {
+            motivation.active = Some(draw_need(count, &mut rng.0) as u8);
         }
     });
 }

@@ -74,6 +74,17 @@ pub struct Motivation {
     pub active: Option<u8>,
 }
 
+impl Motivation {
+    /// The drive of this robot's need `need`.
+    pub fn drive(&self, need: Need) -> Drive {
+        Drive(if self.active == Some(need.index) {
+            1.0
+        } else {
+            0.0
+        })
+    }
+}
+
 /// A need entity's link to its robot.
 #[derive(Component, Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[relationship(relationship_target = Needs)]
@@ -91,8 +102,9 @@ pub struct Need {
     pub index: u8,
 }
 
-/// A need's drive level: 1 while it is the active need, 0 otherwise.
-#[derive(Component, Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+/// A need's drive level: 1 while it is its robot's active need, 0 otherwise. It follows from
+/// the robot's [`Motivation`] (see [`Motivation::drive`]), so it is not stored on the need.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Drive(pub f32);
 
 /// The robot's body as far as reaching goes: which objects of its table its arm can reach

@@ -143,14 +143,17 @@ pub fn snapshot(world: &mut World) -> WorldState {
             verbs: c.6.cloned(),
         })
         .collect();
+    let mut motivations = world.query::<&Motivation>();
     let needs = world
-        .query::<(Entity, &NeedOf, &Need, &Drive)>()
+        .query::<(Entity, &NeedOf, &Need)>()
         .iter(world)
-        .map(|(entity, need_of, need, drive)| NeedState {
+        .map(|(entity, need_of, need)| NeedState {
             entity,
             need_of: *need_of,
             need: *need,
-            drive: *drive,
+            drive: motivations
+                .get(world, need_of.0)
+                .map_or(Drive(0.0), |m| m.drive(*need)),
         })
         .collect();
     let objects = world

@@ -247,7 +247,7 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                 ));
             }
             for index in 0..setup.needs.len() {
-                world.spawn((NeedOf(robot), Need { index: index as u8 }, Drive(0.0)));
+                world.spawn((NeedOf(robot), Need { index: index as u8 }));
             }
             robot
         })
