@@ -90,12 +90,7 @@ fn main() -> ExitCode {
     let setup = Arc::new(setup);
     bevy_tasks::ComputeTaskPool::get_or_init(|| {
         bevy_tasks::TaskPoolBuilder::new()
-            .num_threads(
-                std::env::var("MX_POOL")
-                    .ok()
-                    .and_then(|v| v.parse().ok())
-                    .unwrap_or(threads.unwrap_or(2) as usize),
-            )
+            .num_threads(threads.unwrap_or(2) as usize)
             .build()
     });
 
