@@ -41,6 +41,14 @@ fn world_state_after_100_iterations_of_paper_motor() {
     );
     assert_eq!(state.clock.0, 100);
     assert_eq!(state.robots[0].history.0.len(), 100);
+    // Exactly the robot's active need has drive 1.
+    let active = state.robots[0].motivation.active;
+    assert!(active.is_some());
+    for need in &state.needs {
+        assert_eq!(need.need_of.0, robots[0]);
+        assert_eq!(need.drive.0 == 1.0, active == Some(need.need.index), "{need:?}");
+    }
+    assert_eq!(state.needs.iter().filter(|n| n.drive.0 == 1.0).count(), 1);
     insta::assert_ron_snapshot!("paper_motor_seed1_100_iterations", state);
 }
 
