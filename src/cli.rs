@@ -124,7 +124,7 @@ fn robot_iterations(setup: &Setup) -> u64 {
 fn describe(setup: &Setup) -> String {
     let mut out = format!("{}: {}\n", setup.name, setup.description.trim());
     out += &format!(
-        "  {} reps x {} iterations, seed {}, window {}\n  {} robot(s) and {} caregiver(s) per rep; needs: {}; {} proto-words; objects: {}\n",
+        "  {} reps x {} iterations, seed {}, window {}\n  {} robot(s) and {} caregiver(s) per rep; needs: {}; {}; objects: {}\n",
         setup.reps,
         setup.iterations,
         setup.seed,
@@ -132,7 +132,13 @@ fn describe(setup: &Setup) -> String {
         setup.population.robots,
         setup.population.caregivers,
         setup.needs.join(", "),
-        setup.proto_words.len(),
+        match setup.robot.babbles as usize {
+            0 => format!("{} proto-words", setup.proto_words.len()),
+            n => format!(
+                "each robot born with {n} of {} proto-words",
+                setup.proto_words.len()
+            ),
+        },
         setup
             .objects
             .iter()

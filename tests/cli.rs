@@ -315,6 +315,14 @@ fn check_describes_the_run() {
         "{stdout}"
     );
     assert!(stdout.contains("12000 robot-iterations in all"), "{stdout}");
+    assert!(stdout.contains("; 10 proto-words;"), "{stdout}");
+    let own = motorlex(&["check", "scenarios/population_own_words.ron"]);
+    assert_eq!(own.status.code(), Some(0));
+    assert!(
+        text(&own.stdout).contains("; each robot born with 3 of 6 proto-words;"),
+        "{}",
+        text(&own.stdout)
+    );
 }
 
 #[test]

@@ -46,7 +46,11 @@ fn world_state_after_100_iterations_of_paper_motor() {
     assert!(active.is_some());
     for need in &state.needs {
         assert_eq!(need.need_of.0, robots[0]);
-        assert_eq!(need.drive.0 == 1.0, active == Some(need.need.index), "{need:?}");
+        assert_eq!(
+            need.drive.0 == 1.0,
+            active == Some(need.need.index),
+            "{need:?}"
+        );
     }
     assert_eq!(state.needs.iter().filter(|n| n.drive.0 == 1.0).count(), 1);
     insta::assert_ron_snapshot!("paper_motor_seed1_100_iterations", state);
