@@ -300,9 +300,12 @@ fn babble_convergence(memory: &str, pool: usize, babbles: u32, h: f32, reps: u32
     let line = format!(
         "population: Population(robots: 2, caregivers: 1, memory: {memory}, table: PerRobot),"
     );
+    let all = r#"["wada", "naba", "maba", "daba", "paba", "bada", "bama", "babe", "waba", "wama"]"#;
+    let words: Vec<&str> = all[1..all.len() - 1].split(", ").take(pool).collect();
     let src = std::fs::read_to_string("scenarios/paper_control.ron")
         .unwrap()
         .replace("population: Population(robots: 1, caregivers: 1),", &line)
+        .replace(all, &format!("[{}]", words.join(", ")))
         .replace(
             "babbles: 0,\n        h: 4.0,",
             &format!("babbles: {babbles},\n        h: {h:?},"),
@@ -310,9 +313,11 @@ fn babble_convergence(memory: &str, pool: usize, babbles: u32, h: f32, reps: u32
         .replace("names_objects: true,", "names_objects: false,");
     let mut setup =
         scenario::parse(Path::new("scenarios/babble.ron"), &src).expect("valid scenario");
-    setup.proto_words.truncate(pool);
     setup.reps = reps;
-    assert_eq!((setup.robot.babbles, setup.robot.h), (babbles, h));
+    assert_eq!(
+        (setup.proto_words.len(), setup.robot.babbles, setup.robot.h),
+        (pool, babbles, h)
+    );
     let setup = Arc::new(setup);
     let results = experiment::run(&setup, setup.reps, 2, &|_| ()).unwrap();
     let report = summarize(&setup, setup.reps, &results);
