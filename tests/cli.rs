@@ -612,21 +612,30 @@ fn a_bad_sweep_field_is_located() {
         "{}",
         text(&out.stderr)
     );
-    for (values, message) in [
+    // Each axis replaces the load sweep's; the message follows `PATH:`.
+    for (axis, message) in [
         (
-            "values: [Shared, Sharde]",
+            "field: \"population.memory\", values: [Shared, Sharde]",
             "67:59: population.memory takes one of Shared, PerRobot, not Sharde",
         ),
         (
-            "values: [Shared, (1, 2)]",
+            "field: \"population.memory\", values: [Shared, (1, 2)]",
             "67:64: a sweep value is a number",
         ),
+        (
+            "field: \"robot.babbles\", values: [3, 11]",
+            "34:18: at sweep point robot.babbles = 11: babbles draws",
+        ),
+        (
+            "field: \"verb_model.hidden\", values: [16]",
+            "67:21: \"verb_model.hidden\" is swept, but the scenario has no verb_model",
+        ),
     ] {
-        let bad_name = bundled("scenarios/population_caregiver_load.ron").replace(
+        let bad = bundled("scenarios/population_caregiver_load.ron").replace(
             "field: \"population.robots_per_caregiver\", values: [1, 2, 5, 10, 20]",
-            &format!("field: \"population.memory\", {values}"),
+            axis,
         );
-        std::fs::write(&path, bad_name).unwrap();
+        std::fs::write(&path, bad).unwrap();
         let out = motorlex(&["check", path.to_str().unwrap()]);
         assert_eq!(out.status.code(), Some(2));
         assert!(
@@ -635,36 +644,6 @@ fn a_bad_sweep_field_is_located() {
             text(&out.stderr)
         );
     }
-    let too_many = bundled("scenarios/population_caregiver_load.ron").replace(
-        "field: \"population.robots_per_caregiver\", values: [1, 2, 5, 10, 20]",
-        "field: \"robot.babbles\", values: [3, 11]",
-    );
-    std::fs::write(&path, too_many).unwrap();
-    let out = motorlex(&["check", path.to_str().unwrap()]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(
-        text(&out.stderr).starts_with(&format!(
-            "{}:34:18: at sweep point robot.babbles = 11: babbles draws",
-            path.display()
-        )),
-        "{}",
-        text(&out.stderr)
-    );
-    let no_model = bundled("scenarios/population_caregiver_load.ron").replace(
-        "field: \"population.robots_per_caregiver\", values: [1, 2, 5, 10, 20]",
-        "field: \"verb_model.hidden\", values: [16]",
-    );
-    std::fs::write(&path, no_model).unwrap();
-    let out = motorlex(&["check", path.to_str().unwrap()]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(
-        text(&out.stderr).starts_with(&format!(
-            "{}:67:21: \"verb_model.hidden\" is swept, but the scenario has no verb_model",
-            path.display()
-        )),
-        "{}",
-        text(&out.stderr)
-    );
 }
 
 #[test]
