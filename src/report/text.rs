@@ -1,5 +1,6 @@
 //! The human summary printed by `motorlex run`.
 
+use super::population::PopulationSummary;
 use super::summary::{ConditionSummary, Dist, Summary, TestSummary};
 use super::verbs::VerbModelSummary;
 use std::fmt::Write as _;
@@ -83,15 +84,7 @@ fn write_conditions(out: &mut String, conditions: &[ConditionSummary], tables: b
         let population = &c.population;
         // More than one robot per repetition: how they shared their caregivers.
         if population.robots > reps as usize {
-            let _ = writeln!(
-                out,
-                "  population: {} robots; waits {:.1} steps on average; caregivers answer {:.2} requests per step (peak {}), misled by a word's meaning in {:.1} % of their answers from memory",
-                population.robots,
-                population.waits.mean,
-                population.caregiver_load.requests_per_step,
-                population.caregiver_load.peak,
-                100.0 * population.caregiver_load.misled
-            );
+            let _ = writeln!(out, "  population: {}", population_line(population));
         }
         if !tables {
             continue;
@@ -125,6 +118,32 @@ fn write_conditions(out: &mut String, conditions: &[ConditionSummary], tables: b
     }
 }
 
+/// How the robots of a population converged, waited and loaded their caregivers.
+fn population_line(p: &PopulationSummary) -> String {
+    let converging: Vec<String> = p
+        .convergence
+        .iter()
+        .map(|phase| {
+            format!(
+                "{:.0} % in {}..{}",
+                100.0 * phase.converged,
+                phase.phase_start,
+                phase.phase_end
+            )
+        })
+        .collect();
+    let load = &p.caregiver_load;
+    format!(
+        "{} robots, converging on their own {}; waits {:.1} steps on average; caregivers answer {:.2} requests per step (peak {}), misled by a word's meaning in {:.1} % of their answers from memory",
+        p.robots,
+        converging.join(", "),
+        p.waits.mean,
+        load.requests_per_step,
+        load.peak,
+        100.0 * load.misled
+    )
+}
+
 /// The test phase's measures, "-" where a robot had nothing to measure.
 fn verb_line(m: &VerbModelSummary) -> String {
     let mm = |v: Option<f64>| v.map_or("-".to_owned(), |v| format!("{:.1} mm", 1000.0 * v));
@@ -156,6 +175,47 @@ fn write_tests(out: &mut String, tests: &[TestSummary]) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::report::population::{CaregiverLoad, Moments, PhaseSpread, Quantiles};
+    use crate::report::summary::OrderedMap;
+
+    #[test]
+    fn the_population_line_gives_each_phases_share_of_converging_robots() {
+        let phase = |phase_start, phase_end, converged| PhaseSpread {
+            phase_start,
+            phase_end,
+            converged,
+            iteration: None,
+        };
+        let p = PopulationSummary {
+            robots: 1000,
+            reward_quantiles: Quantiles {
+                p10: Vec::new(),
+                p50: Vec::new(),
+                p90: Vec::new(),
+            },
+            vocabulary_histogram: OrderedMap(Vec::new()),
+            word_share: OrderedMap(Vec::new()),
+            convergence: vec![phase(1, 70, 0.974), phase(71, 300, 0.6)],
+            waits: Moments {
+                mean: 1.25,
+                sd: 0.0,
+                min: 0.0,
+                max: 3.0,
+            },
+            caregiver_load: CaregiverLoad {
+                caregivers: 200,
+                requests_per_step: 5.0,
+                peak: 5,
+                misled: 0.144,
+            },
+        };
+        assert_eq!(
+            population_line(&p),
+            "1000 robots, converging on their own 97 % in 1..70, 60 % in 71..300; waits 1.2 \
+             steps on average; caregivers answer 5.00 requests per step (peak 5), misled by a \
+             word's meaning in 14.4 % of their answers from memory"
+        );
+    }
 
     #[test]
     fn the_verb_line_gives_millimetres_shares_and_dashes_for_nothing_measured() {
