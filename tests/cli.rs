@@ -150,6 +150,25 @@ fn robots_born_with_more_proto_words_than_there_are() {
 }
 
 #[test]
+fn a_name_listed_twice() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = variant(
+        dir.path(),
+        "twice.ron",
+        "\"waba\", \"wama\"]",
+        "\"waba\", \"wada\"]",
+    );
+    assert_rejected(&path, "11:91", "proto-word \"wada\" is listed twice");
+    let path = variant(
+        dir.path(),
+        "twice_object.ron",
+        "Object(name: \"orange\"",
+        "Object(name: \"apple\"",
+    );
+    assert_rejected(&path, "17:22", "object \"apple\" is listed twice");
+}
+
+#[test]
 fn object_affording_an_unknown_need() {
     let dir = tempfile::tempdir().unwrap();
     let path = variant(

@@ -27,12 +27,20 @@ fn check(
     }
 }
 
-fn duplicates<'a>(names: impl Iterator<Item = &'a str>) -> Vec<(usize, &'a str)> {
+/// Reports each of `names` that an earlier one already is, at the path `at` gives its index:
+/// `what "name" is listed twice`.
+fn listed_once<'a>(
+    problems: &mut Problems,
+    names: impl Iterator<Item = &'a str>,
+    what: &str,
+    at: impl Fn(usize) -> Vec<Step<'static>>,
+) {
     let names: Vec<&str> = names.collect();
-    (0..names.len())
-        .filter(|&i| names[..i].contains(&names[i]))
-        .map(|i| (i, names[i]))
-        .collect()
+    for (i, name) in names.iter().enumerate() {
+        if names[..i].contains(name) {
+            problems.push((at(i), format!("{what} \"{name}\" is listed twice")));
+        }
+    }
 }
 
 /// Validates `s` (read from `scenario_path`), returning every problem with the path of the

@@ -1,6 +1,6 @@
 //! The caregiver: its parameters, and each condition's gestures and presence schedule.
 
-use super::{Problems, check, duplicates};
+use super::{Problems, check, listed_once};
 use crate::caregiver::{PresenceChange, PresenceSchedule};
 use crate::rng::name_key;
 use crate::scenario::locate::Step::{Field, Index};
@@ -33,12 +33,12 @@ pub(super) fn conditions(s: &Scenario, p: &mut Problems) -> Vec<ConditionSetup> 
         vec![Field("conditions")],
         || "at least one condition is required".into(),
     );
-    for (i, name) in duplicates(s.conditions.iter().map(|c| c.name.as_str())) {
-        p.push((
-            vec![Field("conditions"), Index(i), Field("name")],
-            format!("condition \"{name}\" is listed twice"),
-        ));
-    }
+    listed_once(
+        p,
+        s.conditions.iter().map(|c| c.name.as_str()),
+        "condition",
+        |i| vec![Field("conditions"), Index(i), Field("name")],
+    );
     let mut conditions = Vec::new();
     for (i, cond) in s.conditions.iter().enumerate() {
         let at = |f| vec![Field("conditions"), Index(i), Field(f)];

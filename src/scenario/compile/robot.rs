@@ -184,23 +184,13 @@ fn load_arm(r: &Robot, scenario_path: &Path, p: &mut Problems) -> Option<(Body, 
         .parent()
         .unwrap_or(Path::new(""))
         .join(&r.body);
-    let text = match std::fs::read_to_string(&path) {
-        Ok(text) => text,
-        Err(e) => {
-            p.push((
-                vec![Field("robot"), Field("body")],
-                format!("cannot read the robot description {}: {e}", path.display()),
-            ));
-            return None;
-        }
-    };
-    let body = match Body::from_urdf(&text) {
+    let body = std::fs::read_to_string(&path)
+        .map_err(|e| format!("cannot read the robot description {}: {e}", path.display()))
+        .and_then(|text| Body::from_urdf(&text).map_err(|e| format!("{}: {e}", path.display())));
+    let body = match body {
         Ok(body) => body,
-        Err(e) => {
-            p.push((
-                vec![Field("robot"), Field("body")],
-                format!("{}: {e}", path.display()),
-            ));
+        Err(message) => {
+            p.push((vec![Field("robot"), Field("body")], message));
             return None;
         }
     };

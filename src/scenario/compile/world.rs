@@ -1,6 +1,6 @@
 //! What a world holds: the needs, the proto-words, the objects and the population.
 
-use super::{Problems, check, duplicates};
+use super::{Problems, check, listed_once};
 use crate::lexicon::Gesture;
 use crate::scenario::locate::Step::{Field, Index};
 use crate::scenario::{Pairing, Scenario};
@@ -13,24 +13,21 @@ pub(super) fn validate(s: &Scenario, p: &mut Problems) {
     check(p, s.needs.len() <= 26, vec![Field("needs")], || {
         format!("at most 26 needs, not {}", s.needs.len())
     });
-    for (i, name) in duplicates(s.needs.iter().map(String::as_str)) {
-        p.push((
-            vec![Field("needs"), Index(i)],
-            format!("need \"{name}\" is listed twice"),
-        ));
-    }
+    listed_once(p, s.needs.iter().map(String::as_str), "need", |i| {
+        vec![Field("needs"), Index(i)]
+    });
     check(
         p,
         !s.proto_words.is_empty(),
         vec![Field("proto_words")],
         || "the vocabulary is empty: give at least one proto-word".into(),
     );
-    for (i, word) in duplicates(s.proto_words.iter().map(String::as_str)) {
-        p.push((
-            vec![Field("proto_words"), Index(i)],
-            format!("proto-word \"{word}\" is listed twice"),
-        ));
-    }
+    listed_once(
+        p,
+        s.proto_words.iter().map(String::as_str),
+        "proto-word",
+        |i| vec![Field("proto_words"), Index(i)],
+    );
     for (i, word) in s.proto_words.iter().enumerate() {
         check(
             p,
@@ -52,12 +49,12 @@ pub(super) fn validate(s: &Scenario, p: &mut Problems) {
         vec![Field("objects")],
         || "needs and objects together must be fewer than 64 (a context is a 64-bit set)".into(),
     );
-    for (i, name) in duplicates(s.objects.iter().map(|o| o.name.as_str())) {
-        p.push((
-            vec![Field("objects"), Index(i), Field("name")],
-            format!("object \"{name}\" is listed twice"),
-        ));
-    }
+    listed_once(
+        p,
+        s.objects.iter().map(|o| o.name.as_str()),
+        "object",
+        |i| vec![Field("objects"), Index(i), Field("name")],
+    );
     let features = s.objects.first().map_or(0, |o| o.features.len());
     for (i, o) in s.objects.iter().enumerate() {
         let at = |f| vec![Field("objects"), Index(i), Field(f)];
