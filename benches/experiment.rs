@@ -18,7 +18,12 @@ static MOTOR: LazyLock<Arc<Setup>> = LazyLock::new(|| {
     Arc::new(scenario::load(Path::new("scenarios/paper_motor.ron")).expect("bundled scenario"))
 });
 
+#[global_allocator]
+static ALLOCATOR: motorlex::allocator::Allocator = motorlex::allocator::Allocator;
+
 fn main() {
+    // SAFETY: no other thread has started yet.
+    unsafe { motorlex::allocator::allow_large_pages() };
     divan::main();
 }
 

@@ -4,7 +4,7 @@
 //! `cargo run --release --example stage_times -- SCENARIO [ROBOTS [THREADS]]`: ROBOTS
 //! overrides the scenario's robot count (caregivers become a tenth of it), THREADS the compute
 //! pool (default 2). Prints seconds, share and nanoseconds per robot-iteration of every
-//! system, and the time to spawn and to summarize the world.
+//! system, and the time to spawn and to summarize the world. It allocates as the binary does.
 
 use bevy_ecs::prelude::*;
 use bevy_ecs::schedule::{ScheduleConfigs, SingleThreadedExecutor};
@@ -65,7 +65,12 @@ fn same_systems(mut tick: Schedule, stages: &mut [(&str, Schedule)], world: &mut
     !expected.is_empty() && expected == listed
 }
 
+#[global_allocator]
+static ALLOCATOR: motorlex::allocator::Allocator = motorlex::allocator::Allocator;
+
 fn main() -> ExitCode {
+    // SAFETY: no other thread has started yet.
+    unsafe { motorlex::allocator::allow_large_pages() };
     let args: Vec<String> = std::env::args().skip(1).collect();
     let number = |i: usize| args.get(i).map(|a| a.parse::<u32>());
     let (Some(path), robots, threads) = (args.first(), number(1), number(2)) else {

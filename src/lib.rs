@@ -29,11 +29,13 @@
 //! - [`experiment`]: repetitions in parallel, deterministic whatever the thread count.
 //! - [`report`]: `summary.json`, `curves.csv`, figures and the human summary.
 //! - [`rng`]: per-agent random streams.
+//! - [`allocator`]: the programs' memory allocator, on large pages.
 //! - [`error`]: error types.
 //! - [`cli`]: the command line.
 
 #![warn(missing_docs)]
 
+pub mod allocator;
 pub mod bandit;
 pub mod caregiver;
 pub mod cli;

@@ -5,7 +5,12 @@ use clap::Parser;
 use motorlex::cli::{Cli, execute};
 use std::process::ExitCode;
 
+#[global_allocator]
+static ALLOCATOR: motorlex::allocator::Allocator = motorlex::allocator::Allocator;
+
 fn main() -> ExitCode {
+    // SAFETY: no other thread has started yet.
+    unsafe { motorlex::allocator::allow_large_pages() };
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => e.exit(),
