@@ -4,8 +4,9 @@ use super::plot::reward_figure;
 use super::summary::{Parameters, Report};
 use super::verb_plot::{paths_figure, words_figure};
 use crate::error::Error;
-use crate::experiment::Batch;
+use crate::experiment::{Batch, RobotResult};
 use crate::scenario::Point;
+use rayon::prelude::*;
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::fs;
@@ -20,6 +21,14 @@ fn output_error(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
         path: path.to_owned(),
         source,
     }
+}
+
+/// Robots a thread writes into `runs.jsonl` at a time.
+const ROBOTS_PER_CHUNK: usize = 2048;
+
+/// Appends `value` to `bytes` as compact JSON.
+fn append_json<T: Serialize + ?Sized>(bytes: &mut Vec<u8>, value: &T) {
+    serde_json::to_writer(bytes, value).expect("a run line always serializes");
 }
 
 /// `runs.jsonl`: one line per finished world, written as worlds finish, so that a run cut
@@ -43,7 +52,9 @@ impl RunLog {
 
     /// Appends a finished world of point `point`, condition `condition`: each robot's words,
     /// waits and steps (one letter per iteration: its need, `a` for need 0, capital when the
-    /// need was satisfied). A failed write is reported by [`RunLog::finish`].
+    /// need was satisfied). The robots are written in parallel, in chunks joined in order, so
+    /// the line is the same whatever the thread count. A failed write is reported by
+    /// [`RunLog::finish`].
     pub fn record(&self, point: &Point, condition: usize, batch: &Batch) {
         #[derive(Serialize)]
         struct Robot<'a> {
@@ -53,42 +64,53 @@ impl RunLog {
             words: Vec<&'a str>,
             steps: String,
         }
-        #[derive(Serialize)]
-        struct Line<'a> {
-            parameters: Parameters,
-            condition: &'a str,
-            robots: Vec<Robot<'a>>,
-        }
         let setup = &point.setup;
-        let robots = batch
+        let robot = |r: &'_ RobotResult| Robot {
+            rep: r.id.rep,
+            robot: r.id.index,
+            waits: r.waits,
+            words: r.words.iter().map(|&w| setup.dictionary.text(w)).collect(),
+            steps: r
+                .steps
+                .iter()
+                .map(|s| {
+                    let letter = char::from(b'a' + s.need);
+                    if s.satisfied {
+                        letter.to_ascii_uppercase()
+                    } else {
+                        letter
+                    }
+                })
+                .collect(),
+        };
+        let chunks: Vec<Vec<u8>> = batch
             .robots
-            .iter()
-            .map(|r| Robot {
-                rep: r.id.rep,
-                robot: r.id.index,
-                waits: r.waits,
-                words: r.words.iter().map(|&w| setup.dictionary.text(w)).collect(),
-                steps: r
-                    .steps
-                    .iter()
-                    .map(|s| {
-                        let letter = char::from(b'a' + s.need);
-                        if s.satisfied {
-                            letter.to_ascii_uppercase()
-                        } else {
-                            letter
-                        }
-                    })
-                    .collect(),
+            .par_chunks(ROBOTS_PER_CHUNK)
+            .map(|chunk| {
+                let mut bytes = Vec::new();
+                for (i, r) in chunk.iter().enumerate() {
+                    if i > 0 {
+                        bytes.push(b',');
+                    }
+                    append_json(&mut bytes, &robot(r));
+                }
+                bytes
             })
             .collect();
-        let line = Line {
-            parameters: Parameters(point.parameters.clone()),
-            condition: &setup.conditions[condition].name,
-            robots,
-        };
-        let mut bytes = serde_json::to_vec(&line).expect("a run line always serializes");
-        bytes.push(b'\n');
+        // The line is `{"parameters":..,"condition":..,"robots":[..]}`, as serde_json writes
+        // a struct of those fields.
+        let mut bytes = b"{\"parameters\":".to_vec();
+        append_json(&mut bytes, &Parameters(point.parameters.clone()));
+        bytes.extend_from_slice(b",\"condition\":");
+        append_json(&mut bytes, &setup.conditions[condition].name);
+        bytes.extend_from_slice(b",\"robots\":[");
+        for (i, chunk) in chunks.iter().enumerate() {
+            if i > 0 {
+                bytes.push(b',');
+            }
+            bytes.extend_from_slice(chunk);
+        }
+        bytes.extend_from_slice(b"]}\n");
         let mut guard = self
             .file
             .lock()
@@ -188,4 +210,64 @@ pub fn write_outputs(dir: &Path, report: &Report) -> Result<(), Error> {
     let tmp = dir.join(".summary.json.tmp");
     fs::write(&tmp, json).map_err(output_error(&tmp))?;
     fs::rename(&tmp, &final_path).map_err(output_error(&final_path))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::world::{RobotId, Step};
+
+    #[test]
+    fn a_run_line_joins_its_chunks_of_robots_in_order() {
+        let setup = crate::scenario::load(Path::new("scenarios/paper_control.ron")).unwrap();
+        let word = setup.objects[0].name;
+        let robots = (0..2 * ROBOTS_PER_CHUNK as u32 + 3)
+            .map(|index| RobotResult {
+                id: RobotId { rep: 1, index },
+                steps: vec![
+                    Step {
+                        need: 1,
+                        satisfied: index % 2 == 0,
+                        reward: 1.0,
+                    };
+                    4
+                ],
+                nouns: 1,
+                verbs: 0,
+                waits: index,
+                words: vec![word],
+                table: None,
+                verb_model: None,
+            })
+            .collect();
+        let point = Point {
+            parameters: Vec::new(),
+            setup,
+        };
+        let dir = tempfile::tempdir().unwrap();
+        let log = RunLog::create(dir.path()).unwrap();
+        let batch = Batch {
+            robots,
+            caregivers: Vec::new(),
+        };
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap()
+            .install(|| log.record(&point, 0, &batch));
+        log.finish().unwrap();
+        let text = fs::read_to_string(dir.path().join("runs.jsonl")).unwrap();
+        assert!(text.starts_with("{\"parameters\":{},\"condition\":\"words_only\",\"robots\":[{"));
+        assert_eq!(text.lines().count(), 1);
+        let line: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let robots = line["robots"].as_array().unwrap();
+        assert_eq!(robots.len(), batch.robots.len());
+        for (i, robot) in robots.iter().enumerate() {
+            assert_eq!(robot["robot"], i, "robots stay in order across chunks");
+            assert_eq!(robot["waits"], i);
+        }
+        assert_eq!(robots[ROBOTS_PER_CHUNK]["steps"], "BBBB");
+        assert_eq!(robots[ROBOTS_PER_CHUNK + 1]["steps"], "bbbb");
+        assert_eq!(robots[0]["words"][0], "cup");
+    }
 }
