@@ -70,18 +70,21 @@ impl RunLog {
             robot: r.id.index,
             waits: r.waits,
             words: r.words.iter().map(|&w| setup.dictionary.text(w)).collect(),
-            steps: r
-                .steps
-                .iter()
-                .map(|s| {
-                    let letter = char::from(b'a' + s.need);
-                    if s.satisfied {
-                        letter.to_ascii_uppercase()
-                    } else {
-                        letter
-                    }
-                })
-                .collect(),
+            steps: String::from_utf8(
+                r.steps
+                    .iter()
+                    .map(|s| {
+                        // A scenario has at most 26 needs.
+                        let letter = b'a' + s.need;
+                        if s.satisfied {
+                            letter.to_ascii_uppercase()
+                        } else {
+                            letter
+                        }
+                    })
+                    .collect(),
+            )
+            .expect("need letters are ASCII"),
         };
         let chunks: Vec<Vec<u8>> = batch
             .robots
