@@ -4,8 +4,8 @@ use crate::motivation::draw_need;
 use crate::rng::{Role, stream};
 use crate::scenario::Pairing;
 use crate::world::{
-    CaredBy, CaregiverId, Clock, Feedback, Motivation, Presence, RobotId, Rules, Stream, Threading,
-    attended_by,
+    CaredBy, CaregiverId, Clock, Feedback, Motivation, Presence, PresenceRevision, RobotId, Rules,
+    Stream, Threading, attended_by,
 };
 use bevy_ecs::prelude::*;
 use rand::seq::SliceRandom;
@@ -15,13 +15,22 @@ pub fn advance_clock(mut clock: ResMut<Clock>) {
     clock.0 += 1;
 }
 
-/// Sets each caregiver's presence from its schedule.
-pub fn update_presence(clock: Res<Clock>, mut caregivers: Query<&mut Presence>) {
+/// Sets each caregiver's presence from its schedule; a change moves the presence revision.
+pub fn update_presence(
+    clock: Res<Clock>,
+    mut revision: ResMut<PresenceRevision>,
+    mut caregivers: Query<&mut Presence>,
+) {
+    let mut changed = false;
     for mut presence in &mut caregivers {
         let present = presence.schedule.present_at(clock.0);
         if presence.present != present {
             presence.present = present;
+            changed = true;
         }
+    }
+    if changed {
+        revision.0 += 1;
     }
 }
 
@@ -81,4 +90,5 @@ pub fn repair(world: &mut World) {
             world.entity_mut(rep_robots[k].1).insert(CaredBy(caregiver));
         }
     }
+    world.resource_mut::<PresenceRevision>().0 += 1;
 }

@@ -1,11 +1,13 @@
 //! Perception stage: what each robot sees of its caregiver and its table.
 
 use crate::world::{
-    Body, CaredBy, Clock, InUse, Percept, Presence, Rules, SceneRevision, Surroundings, Threading,
+    Body, CaredBy, Clock, InUse, Percept, Presence, PresenceRevision, Rules, SceneRevision,
+    Surroundings, Threading,
 };
 use bevy_ecs::prelude::*;
 
-/// Sees whether the caregiver is present, which objects on the table the robot judges within
+/// Sees whether the caregiver is present (looked at again when the presence revision moves),
+/// which objects on the table the robot judges within
 /// reach (its `Body`, updated whenever an object moves) and, when objects have left or come
 /// back to the table, which are on it. What objects look like is the scenario's
 /// [`Sight`](crate::scenario::Sight), the same for every robot.
@@ -14,6 +16,7 @@ pub fn perceive(
     rules: Res<Rules>,
     clock: Res<Clock>,
     revision: Res<SceneRevision>,
+    presence: Res<PresenceRevision>,
     caregivers: Query<&Presence>,
     objects: Query<&InUse>,
     mut robots: Query<(&CaredBy, &Body, &Surroundings, &mut Percept)>,
@@ -27,9 +30,12 @@ pub fn perceive(
         surroundings,
         mut percept,
     )| {
-        let present = caregivers.get(cared_by.0).is_ok_and(|p| p.present);
-        if percept.caregiver_present != present {
-            percept.caregiver_present = present;
+        if percept.presence_revision != presence.0 {
+            let present = caregivers.get(cared_by.0).is_ok_and(|p| p.present);
+            if percept.caregiver_present != present {
+                percept.caregiver_present = present;
+            }
+            percept.presence_revision = presence.0;
         }
         if every_step || percept.revision != revision.0 {
             let mut on_table = 0u64;

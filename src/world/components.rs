@@ -160,6 +160,8 @@ pub struct Percept {
     pub within_reach: u64,
     /// The scene revision `on_table` was computed at.
     pub revision: u64,
+    /// The presence revision `caregiver_present` was read at.
+    pub presence_revision: u64,
 }
 
 /// The robot's bandit memory: a Q-row per context, a column per arm.
@@ -318,6 +320,11 @@ pub struct Clock(pub u32);
 /// at the tables again.
 #[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct SceneRevision(pub u64);
+
+/// Incremented whenever who attends whom may have changed (a caregiver came or went, robots
+/// were dealt to caregivers anew), so that perception looks at each robot's caregiver again.
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct PresenceRevision(pub u64);
 
 /// Whether per-robot systems spread their robots over the compute task pool; set when the
 /// world is large enough for that to pay (results are the same either way).

@@ -77,6 +77,8 @@ pub struct WorldState {
     pub clock: Clock,
     /// The scene revision.
     pub scene_revision: SceneRevision,
+    /// The presence revision.
+    pub presence_revision: PresenceRevision,
     /// Robots.
     pub robots: Vec<RobotState>,
     /// Needs.
@@ -196,6 +198,7 @@ pub fn snapshot(world: &mut World) -> WorldState {
     WorldState {
         clock: *world.resource::<Clock>(),
         scene_revision: *world.resource::<SceneRevision>(),
+        presence_revision: *world.resource::<PresenceRevision>(),
         robots: sorted(robots, |r| r.entity),
         needs: sorted(needs, |n| n.entity),
         objects: sorted(objects, |o| o.entity),

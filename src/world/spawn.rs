@@ -53,6 +53,7 @@ pub fn new_world(setup: Arc<Setup>, condition: usize) -> World {
     world.insert_resource(Rules { setup, condition });
     world.insert_resource(Clock::default());
     world.insert_resource(SceneRevision::default());
+    world.insert_resource(PresenceRevision::default());
     world.insert_resource(Threading::default());
     world
 }
@@ -182,6 +183,7 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                             on_table: 0,
                             within_reach: 0,
                             revision: u64::MAX,
+                            presence_revision: u64::MAX,
                         },
                     ),
                     (
