@@ -14,6 +14,7 @@ use crate::robot::{Act, Arm, Arms};
 use crate::scenario::{MemoryScope, PlaceSetup, Setup, Table};
 use crate::verbs::VerbLearner;
 use bevy_ecs::prelude::*;
+use bevy_ecs::relationship::RelationshipTarget;
 use glam::DVec3;
 use std::sync::Arc;
 
@@ -198,6 +199,8 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                         Naming(Lms::new(features, utterable, setup.robot.naming_rate)),
                     ),
                     (
+                        // Spawned with room for its needs, so that linking them moves nothing.
+                        Needs::with_capacity(setup.needs.len()),
                         Intent {
                             row: 0,
                             arm: 0,
