@@ -16,6 +16,7 @@ use crate::verbs::VerbLearner;
 use bevy_ecs::prelude::*;
 use bevy_ecs::relationship::RelationshipTarget;
 use glam::DVec3;
+use rayon::prelude::*;
 use std::sync::Arc;
 
 /// Gives every robot's history room for the whole run, once all robots are spawned, so that
@@ -150,10 +151,15 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
     // What the body can reach and what the cameras see at the homes is the same for every robot.
     let reachable = homes_where(setup, |p| p.reachable);
     let seen = homes_where(setup, |p| p.seen);
+    // Each robot's first look through its cameras is its own computation: done in parallel.
+    let looks: Vec<Eyes> = (0..setup.population.robots)
+        .into_par_iter()
+        .map(|index| first_look(setup, reachable, condition.key, rep, index))
+        .collect();
     (0..setup.population.robots)
-        .map(|index| {
+        .zip(looks)
+        .map(|(index, eyes)| {
             let objects = shared.clone().unwrap_or_else(|| table(world, Some(index)));
-            let eyes = first_look(setup, reachable, condition.key, rep, index);
             let (memory, repertoire) = match born_with(setup, condition.key, rep, index) {
                 Some(words) => learner(&words),
                 None => innate.clone(),
