@@ -477,3 +477,43 @@ fn the_memory_sweep_shows_interference_that_a_shared_convention_outweighs() {
         }
     }
 }
+
+#[test]
+fn robots_see_their_caregiver_come_and_go() {
+    // Perception reads a caregiver's presence only when the presence revision moves; every
+    // robot, reshuffled among three caregivers, must still see each coming and going.
+    let src = std::fs::read_to_string("scenarios/paper_motor.ron")
+        .unwrap()
+        .replace(
+            "population: Population(robots: 1, caregivers: 1),",
+            "population: Population(robots: 12, caregivers: 3, pairing: Reshuffle(every: 7)),",
+        )
+        .replace(
+            "presence: [Leave(at: 71)],",
+            "presence: [Leave(at: 5), Return(at: 9), Leave(at: 20)],",
+        );
+    let setup = scenario::parse(Path::new("scenarios/coming.ron"), &src).expect("valid scenario");
+    let mut world = new_world(Arc::new(setup), 0);
+    spawn_rep(&mut world, 0);
+    let mut tick = schedule();
+    let mut seen = Vec::new();
+    for step in 1..=25 {
+        tick.run(&mut world);
+        let state = snapshot(&mut world);
+        for robot in &state.robots {
+            let caregiver = state
+                .caregivers
+                .iter()
+                .find(|c| c.entity == robot.cared_by.0)
+                .expect("every robot has a caregiver");
+            assert_eq!(
+                robot.percept.caregiver_present, caregiver.presence.present,
+                "step {step}: robot {} sees its caregiver",
+                robot.id.index
+            );
+        }
+        seen.push(state.robots[0].percept.caregiver_present);
+    }
+    let flips = seen.windows(2).filter(|w| w[0] != w[1]).count();
+    assert_eq!(flips, 3, "left, came back, left again: {seen:?}");
+}
