@@ -446,7 +446,8 @@ fn the_memory_sweep_shows_interference_that_a_shared_convention_outweighs() {
             .robots
             .iter()
             .filter_map(|r| {
-                let rewards: Vec<f32> = r.steps.iter().map(|s| s.reward).collect();
+                let robot = &points[0].setup.robot;
+                let rewards: Vec<f32> = r.steps.iter().map(|s| s.reward(robot)).collect();
                 let mut ma = Vec::new();
                 motorlex::stats::moving_average(&rewards, window, &mut ma);
                 motorlex::stats::convergence(&ma, 1, rewards.len())

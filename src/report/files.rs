@@ -231,7 +231,6 @@ mod tests {
                     Step {
                         need: 1,
                         satisfied: index % 2 == 0,
-                        reward: 1.0,
                     };
                     4
                 ],

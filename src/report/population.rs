@@ -173,7 +173,7 @@ pub fn curves(setup: &Setup, robots: &[RobotResult], phases: &[(u32, u32)]) -> C
         );
         for r in chunk {
             rewards.clear();
-            rewards.extend(r.steps.iter().map(|s| s.reward));
+            rewards.extend(r.steps.iter().map(|s| s.reward(&setup.robot)));
             moving_average(&rewards, setup.window as usize, &mut ma);
             let curve = &ma[..ma.len().min(iterations)];
             for (i, &v) in curve.iter().enumerate() {
@@ -336,7 +336,10 @@ pub fn population(
             verbs: r.verbs,
             waits: r.waits,
             mean_reward: round(
-                r.steps.iter().map(|s| f64::from(s.reward)).sum::<f64>()
+                r.steps
+                    .iter()
+                    .map(|s| f64::from(s.reward(&setup.robot)))
+                    .sum::<f64>()
                     / r.steps.len().max(1) as f64,
                 6,
             ),
@@ -368,7 +371,6 @@ mod tests {
                         Step {
                             need: (i % 3) as u8,
                             satisfied,
-                            reward: if satisfied { 1.0 } else { -1.0 },
                         }
                     })
                     .collect(),
@@ -413,7 +415,7 @@ mod tests {
         let (mut sum, mut sum2, mut count) = (vec![0.0; iterations], vec![0.0; iterations], 0);
         let mut ma = Vec::new();
         for (r, own) in robots.iter().zip(&one.convergence) {
-            let rewards: Vec<f32> = r.steps.iter().map(|s| s.reward).collect();
+            let rewards: Vec<f32> = r.steps.iter().map(|s| s.reward(&setup.robot)).collect();
             moving_average(&rewards, setup.window as usize, &mut ma);
             for (i, &v) in ma.iter().enumerate() {
                 sum[i] += v;

@@ -270,6 +270,18 @@ pub struct Robot {
     pub naming_rate: f32,
 }
 
+impl Robot {
+    /// The reward of an iteration: `reward_success` if it satisfied the active need,
+    /// `reward_failure` otherwise.
+    pub fn reward(&self, satisfied: bool) -> f32 {
+        if satisfied {
+            self.reward_success
+        } else {
+            self.reward_failure
+        }
+    }
+}
+
 impl Default for Robot {
     fn default() -> Self {
         Self {

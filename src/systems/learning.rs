@@ -46,14 +46,9 @@ pub fn settle(
                 .is_some_and(|a| a.0 == need),
             _ => false,
         };
-        let reward = if satisfied {
-            params.reward_success
-        } else {
-            params.reward_failure
-        };
         *feedback = Feedback {
             obtained,
-            reward,
+            reward: params.reward(satisfied),
             satisfied,
             shown: Some(if satisfied {
                 Feeling::Satisfied
@@ -189,7 +184,6 @@ pub fn record(
             history.0.push(Step {
                 need,
                 satisfied: feedback.satisfied,
-                reward: feedback.reward,
             });
         }
     });

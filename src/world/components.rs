@@ -15,7 +15,7 @@ use crate::physics::Lab;
 use crate::placement::Place;
 use crate::rng::AgentRng;
 use crate::robot::{Act, Arms};
-use crate::scenario::Setup;
+use crate::scenario::{Robot, Setup};
 use crate::verbs::{Command, Trial, VerbLearner};
 use bevy_ecs::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -235,15 +235,21 @@ pub struct Feedback {
     pub shown: Option<Feeling>,
 }
 
-/// One iteration of a robot's life, for the metrics.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+/// One iteration of a robot's life, for the metrics: two bytes, so that a run's histories
+/// stay small; the reward follows from whether the need was satisfied ([`Step::reward`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Step {
     /// The active need.
     pub need: u8,
     /// Whether it was satisfied.
     pub satisfied: bool,
-    /// The reward.
-    pub reward: f32,
+}
+
+impl Step {
+    /// The reward the robot got, under its scenario's rewards `robot`.
+    pub fn reward(self, robot: &Robot) -> f32 {
+        robot.reward(self.satisfied)
+    }
 }
 
 /// Steps the robot spent waiting for a busy caregiver.
