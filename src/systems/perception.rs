@@ -8,8 +8,9 @@ use bevy_ecs::prelude::*;
 
 /// Sees whether the caregiver is present (looked at again when the presence revision moves),
 /// which objects on the table the robot judges within reach (its `Body`, updated whenever an
-/// object moves) and, when objects have left or come back to the table, which are on it. What objects look like is the scenario's
-/// [`Sight`](crate::scenario::Sight), the same for every robot.
+/// object moves) and, when objects have left or come back to the table, which are on it.
+/// What objects look like is the scenario's [`Sight`](crate::scenario::Sight), the same for
+/// every robot.
 pub fn perceive(
     threading: Res<Threading>,
     rules: Res<Rules>,
