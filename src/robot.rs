@@ -67,9 +67,27 @@ pub fn aim<R: Rng + ?Sized>(
     on_table: u64,
     rng: &mut R,
 ) -> Option<u8> {
+    let seen = |i: usize| on_table == 0 || i >= 64 || on_table & (1 << i) != 0;
+    if objects.blocks() == 1 {
+        // The usual table (up to `LANES` objects): a unique best needs no draw.
+        let scores = affordance.scores(objects, 0, usize::from(need));
+        let count = objects.samples();
+        let (mut top, mut best, mut ties) = (f32::NEG_INFINITY, None, 0u32);
+        for (i, &score) in scores[..count].iter().enumerate() {
+            if seen(i) {
+                if score > top {
+                    (top, best, ties) = (score, Some(i as u8), 1);
+                } else if score == top {
+                    ties += 1;
+                }
+            }
+        }
+        if ties <= 1 {
+            return best;
+        }
+    }
     let mut best: Option<(u8, f32)> = None;
     let mut ties = 0u32;
-    let seen = |i: usize| on_table == 0 || i >= 64 || on_table & (1 << i) != 0;
     for block in 0..objects.blocks() {
         let scores = affordance.scores(objects, block, usize::from(need));
         let first = block * LANES;
