@@ -24,7 +24,7 @@
 //!
 //! The simulation:
 //! - [`scenario`]: the RON scenario schema and its validation.
-//! - [`world`]: components, spawning, the staged schedule, world snapshots.
+//! - [`world`]: components, spawning, the staged schedule, world snapshots and restoring them.
 //! - [`systems`]: the systems of each stage.
 //! - [`experiment`]: repetitions in parallel, deterministic whatever the thread count.
 //! - [`report`]: `summary.json`, `curves.csv`, figures and the human summary.

@@ -68,6 +68,8 @@ pub struct CaregiverState {
     pub mind: Mind,
     pub attention: Attention,
     pub presence: Presence,
+    /// The robots it attends, in the order it serves them.
+    pub wards: Vec<Entity>,
 }
 
 /// Everything in a world: resources, then entities by kind, each in entity order.
@@ -182,16 +184,25 @@ pub fn snapshot(world: &mut World) -> WorldState {
         )
         .collect();
     let caregivers = world
-        .query::<(Entity, &CaregiverId, &Stream, &Mind, &Attention, &Presence)>()
+        .query::<(
+            Entity,
+            &CaregiverId,
+            &Stream,
+            &Mind,
+            &Attention,
+            &Presence,
+            Option<&Wards>,
+        )>()
         .iter(world)
         .map(
-            |(entity, id, stream, mind, attention, presence)| CaregiverState {
+            |(entity, id, stream, mind, attention, presence, wards)| CaregiverState {
                 entity,
                 id: *id,
                 stream: stream.clone(),
                 mind: mind.clone(),
                 attention: *attention,
                 presence: presence.clone(),
+                wards: wards.map_or_else(Vec::new, |w| w.collection().clone()),
             },
         )
         .collect();

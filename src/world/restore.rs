@@ -1,0 +1,261 @@
+//! Worlds rebuilt from their state: a [`WorldState`] read back becomes a world that runs on
+//! exactly as the one it was taken from would have.
+
+use super::components::*;
+use super::snapshot::{RobotState, WorldState};
+use super::spawn::new_world;
+use crate::physics::Physics;
+use crate::scenario::Setup;
+use bevy_ecs::prelude::*;
+use bevy_ecs::relationship::RelationshipTarget;
+use std::collections::HashMap;
+use std::sync::Arc;
+use thiserror::Error;
+
+/// Why a state cannot be made a world again.
+#[derive(Clone, Debug, PartialEq, Eq, Error)]
+pub enum RestoreError {
+    /// The scenario plays its gestures in rapier scenes, which the state does not hold.
+    #[error(
+        "a world in dynamic physics cannot be restored: its rapier scenes are not part of the state"
+    )]
+    DynamicPhysics,
+    /// The condition index is not one of the scenario's.
+    #[error("the scenario has no condition {0}")]
+    NoCondition(usize),
+    /// The entities are not those a world built from the scenario would number so.
+    #[error(
+        "entity {saved} of the state would be entity {spawned} of a new world: the state comes from another build or was edited"
+    )]
+    Entities {
+        /// The entity as the state names it.
+        saved: Entity,
+        /// The entity a new world gave it.
+        spawned: Entity,
+    },
+    /// A link names an entity the state does not hold, one of the wrong kind, or one that
+    /// would not exist yet when its entity is spawned.
+    #[error("{what} names entity {entity}, which the state does not hold as one before it")]
+    Dangling {
+        /// Which link.
+        what: &'static str,
+        /// The entity named.
+        entity: Entity,
+    },
+    /// A caregiver's wards are not the robots that name it as theirs, each once.
+    #[error("caregiver {0}'s wards are not the robots that name it as their caregiver")]
+    Wards(Entity),
+    /// A robot's state does not fit the scenario it is restored into.
+    #[error("robot {robot} does not fit the scenario: {what}")]
+    Misfit {
+        /// The robot's entity.
+        robot: Entity,
+        /// What does not fit.
+        what: String,
+    },
+}
+
+/// One entity of the state, by kind and position in its list.
+#[derive(Clone, Copy)]
+enum Saved {
+    Robot(usize),
+    Need(usize),
+    Object(usize),
+    Caregiver(usize),
+}
+
+/// The world of condition `condition` of `setup` in state `state`: every entity with the id
+/// it had, every component as it was, the clock and revisions too. The test phase's commands
+/// and trials are not part of the state (they are made after the last iteration); the
+/// `Threading` resource is the default, for the caller to set.
+pub fn restore(
+    setup: Arc<Setup>,
+    condition: usize,
+    state: &WorldState,
+) -> Result<World, RestoreError> {
+    if setup.robot.physics == Physics::Dynamic {
+        return Err(RestoreError::DynamicPhysics);
+    }
+    if condition >= setup.conditions.len() {
+        return Err(RestoreError::NoCondition(condition));
+    }
+    let mut world = new_world(setup.clone(), condition);
+    *world.resource_mut::<Clock>() = state.clock;
+    *world.resource_mut::<SceneRevision>() = state.scene_revision;
+    *world.resource_mut::<PresenceRevision>() = state.presence_revision;
+    let mut order: Vec<(Entity, Saved)> = (state.robots.iter().enumerate())
+        .map(|(i, r)| (r.entity, Saved::Robot(i)))
+        .chain((state.needs.iter().enumerate()).map(|(i, n)| (n.entity, Saved::Need(i))))
+        .chain((state.objects.iter().enumerate()).map(|(i, o)| (o.entity, Saved::Object(i))))
+        .chain((state.caregivers.iter().enumerate()).map(|(i, c)| (c.entity, Saved::Caregiver(i))))
+        .collect();
+    order.sort_by_key(|(e, _)| e.index());
+    let is = |entity: Entity, kind: fn(Saved) -> bool| {
+        order
+            .binary_search_by_key(&entity.index(), |(e, _)| e.index())
+            .is_ok_and(|at| order[at].0 == entity && kind(order[at].1))
+    };
+    check_links(state, &is)?;
+    check_fit(&setup, state)?;
+    // Spawned in the order of their ids, each entity gets the id it had: a world numbers its
+    // entities in the order they are spawned, and links only point back to earlier ones.
+    for &(saved, kind) in &order {
+        let spawned = match kind {
+            Saved::Robot(i) => spawn_robot(&mut world, &setup, &state.robots[i]),
+            Saved::Need(i) => {
+                let need = &state.needs[i];
+                world.spawn((need.need_of, need.need)).id()
+            }
+            Saved::Object(i) => {
+                let o = &state.objects[i];
+                let components = (o.id, o.name, o.features.clone(), o.affords);
+                world.spawn((components, o.whereabouts, o.in_use)).id()
+            }
+            Saved::Caregiver(i) => {
+                let c = &state.caregivers[i];
+                let components = (c.id, c.stream.clone(), c.mind.clone(), c.attention);
+                world.spawn((components, c.presence.clone())).id()
+            }
+        };
+        if spawned != saved {
+            return Err(RestoreError::Entities { saved, spawned });
+        }
+    }
+    // A caregiver serves its wards in the order they came to it, which re-pairing changes:
+    // linking them again in the saved order rebuilds it.
+    for caregiver in &state.caregivers {
+        for &ward in &caregiver.wards {
+            world.entity_mut(ward).insert(CaredBy(caregiver.entity));
+        }
+    }
+    Ok(world)
+}
+
+/// Every link of `state` names an entity of the right kind (`is`), and every caregiver's
+/// wards are the robots that name it.
+fn check_links(
+    state: &WorldState,
+    is: &impl Fn(Entity, fn(Saved) -> bool) -> bool,
+) -> Result<(), RestoreError> {
+    let dangling = |what, entity| Err(RestoreError::Dangling { what, entity });
+    let robot = |k| matches!(k, Saved::Robot(_));
+    let object = |k| matches!(k, Saved::Object(_));
+    let caregiver = |k| matches!(k, Saved::Caregiver(_));
+    for r in &state.robots {
+        if !is(r.cared_by.0, caregiver) || r.cared_by.0.index() > r.entity.index() {
+            return dangling("a robot's caregiver", r.cared_by.0);
+        }
+        if let Some(&e) = r.surroundings.0.iter().find(|&&e| !is(e, object)) {
+            return dangling("a robot's table", e);
+        }
+    }
+    for n in &state.needs {
+        if !is(n.need_of.0, robot) || n.need_of.0.index() > n.entity.index() {
+            return dangling("a need's robot", n.need_of.0);
+        }
+    }
+    for o in &state.objects {
+        if let Some(e) = o.in_use.by.filter(|&e| !is(e, robot)) {
+            return dangling("an object's user", e);
+        }
+        if let Some((_, e)) = o.in_use.claim.filter(|&(_, e)| !is(e, robot)) {
+            return dangling("a claim on an object", e);
+        }
+    }
+    // Each caregiver's wards are the robots that name it, each once.
+    let mut named: Vec<(u32, u32)> = (state.robots.iter())
+        .map(|r| (r.cared_by.0.index_u32(), r.entity.index_u32()))
+        .collect();
+    named.sort_unstable();
+    for c in &state.caregivers {
+        let mut wards: Vec<u32> = c.wards.iter().map(|w| w.index_u32()).collect();
+        wards.sort_unstable();
+        let by_c = named.partition_point(|&(k, _)| k < c.entity.index_u32());
+        let theirs = named[by_c..]
+            .iter()
+            .take_while(|&&(k, _)| k == c.entity.index_u32());
+        if !wards.iter().copied().eq(theirs.map(|&(_, r)| r)) {
+            return Err(RestoreError::Wards(c.entity));
+        }
+    }
+    Ok(())
+}
+
+/// Every robot of `state` has the scenario's objects, needs and verb model, and a Q-table
+/// with a column per arm: what the systems rely on.
+fn check_fit(setup: &Setup, state: &WorldState) -> Result<(), RestoreError> {
+    let mut needs_of: HashMap<Entity, Vec<u8>> = HashMap::new();
+    for n in &state.needs {
+        needs_of.entry(n.need_of.0).or_default().push(n.need.index);
+    }
+    needs_of
+        .values_mut()
+        .for_each(|needs| needs.sort_unstable());
+    for r in &state.robots {
+        let misfit = |what: String| {
+            Err(RestoreError::Misfit {
+                robot: r.entity,
+                what,
+            })
+        };
+        let objects = setup.objects.len();
+        if r.surroundings.0.len() != objects {
+            return misfit(format!(
+                "{} objects on its table, not {objects}",
+                r.surroundings.0.len()
+            ));
+        }
+        let needs = needs_of.get(&r.entity).map_or(&[][..], Vec::as_slice);
+        if !needs.iter().copied().eq(0..setup.needs.len() as u8) {
+            return misfit(format!(
+                "needs {needs:?}, not one of each of the {}",
+                setup.needs.len()
+            ));
+        }
+        if r.verbs.is_some() != setup.verb_model.is_some() {
+            return misfit(
+                "a verb model where the scenario has none, or none where it has one".into(),
+            );
+        }
+        let (arms, columns) = (r.repertoire.0.len(), r.memory.0.table().arms());
+        if arms != columns {
+            return misfit(format!("{arms} arms but {columns} Q-table columns"));
+        }
+    }
+    Ok(())
+}
+
+/// Spawns robot `r` with every component it had, and room for its needs.
+fn spawn_robot(world: &mut World, setup: &Setup, r: &RobotState) -> Entity {
+    let senses = (
+        r.id,
+        r.stream.clone(),
+        r.motivation,
+        r.body,
+        r.eyes.clone(),
+        r.surroundings.clone(),
+        r.cared_by,
+        r.percept,
+    );
+    let mind = (
+        r.memory.clone(),
+        r.repertoire.clone(),
+        r.lexicon.clone(),
+        r.affordance.clone(),
+        r.naming.clone(),
+    );
+    let turn = (
+        Needs::with_capacity(setup.needs.len()),
+        r.intent,
+        r.attempt,
+        r.exchange,
+        r.feedback,
+        r.history.clone(),
+        r.waits,
+    );
+    let mut robot = world.spawn((senses, mind, turn));
+    if let Some(verbs) = &r.verbs {
+        robot.insert((verbs.clone(), Instructions::default(), Trials::default()));
+    }
+    robot.id()
+}
