@@ -5,8 +5,8 @@ use super::components::*;
 use bevy_ecs::prelude::*;
 use serde::{Deserialize, Serialize};
 
-/// A robot entity and all its components (its `Needs` and its caregiver's `Wards` follow from
-/// the `NeedOf` and `CaredBy` links).
+/// A robot entity and all its components (its `Needs` follow from the `NeedOf` links; its
+/// caregiver lists it among its `wards`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[allow(missing_docs)]
 pub struct RobotState {
