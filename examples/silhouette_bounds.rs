@@ -17,7 +17,7 @@
 
 use motorlex::lexicon::Gesture;
 use motorlex::scenario::{self, Setup};
-use motorlex::verbs::{Command, CommandKind, Trial, word_map};
+use motorlex::verbs::{Command, CommandKind, Demonstration, Trial, demonstrated, word_map};
 use motorlex::world::{self, History, Trials, Verbs};
 use rayon::prelude::*;
 use std::path::Path;
@@ -70,25 +70,12 @@ fn robot_silhouettes(setup: &Setup, verbs: &Verbs, trials: &Trials) -> [Option<f
     let joints = learner.model().shape().joints;
     let demos = learner.demonstrations();
     let angles = |t: u16| setup.targets[usize::from(t)].as_deref();
-    let mut gestures: Vec<Gesture> = demos.iter().map(|d| d.gesture).collect();
-    gestures.sort();
-    gestures.dedup();
-    let mut objects: Vec<u8> = demos.iter().map(|d| d.object).collect();
-    objects.sort();
-    objects.dedup();
-    let of_verb = |g: Gesture| {
+    let (gestures, objects) = demonstrated(demos);
+    let mean_where = |keep: &dyn Fn(&Demonstration) -> bool| {
         mean_of(
             demos
                 .iter()
-                .filter(|d| d.gesture == g)
-                .filter_map(|d| angles(d.trajectory)),
-        )
-    };
-    let of_noun = |o: u8| {
-        mean_of(
-            demos
-                .iter()
-                .filter(|d| d.object == o)
+                .filter(|d| keep(d))
                 .filter_map(|d| angles(d.trajectory)),
         )
     };
@@ -98,15 +85,19 @@ fn robot_silhouettes(setup: &Setup, verbs: &Verbs, trials: &Trials) -> [Option<f
             .filter_map(|&o| setup.targets[setup.plan_index(g, usize::from(o))].clone())
             .collect()
     };
-    let Some(all) = mean_of(demos.iter().filter_map(|d| angles(d.trajectory))) else {
+    let Some(all) = mean_where(&|_| true) else {
         return [None; 4];
     };
     let neutral = vec![all; gestures.len()];
     [
         word_map(&trials.0, joints).and_then(|m| m.silhouette),
         silhouette(
-            gestures.iter().filter_map(|&g| of_verb(g)).collect(),
-            objects.iter().filter_map(|&o| of_noun(o)).collect(),
+            (gestures.iter())
+                .filter_map(|&g| mean_where(&|d| d.gesture == g))
+                .collect(),
+            (objects.iter())
+                .filter_map(|&o| mean_where(&|d| d.object == o))
+                .collect(),
             joints,
         ),
         silhouette(neutral.clone(), toward(Gesture::Point), joints),

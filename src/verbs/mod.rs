@@ -7,7 +7,8 @@
 mod trial;
 
 pub use trial::{
-    Command, CommandKind, Measures, Trial, WordMap, commands, measure, path_distance, word_map,
+    Command, CommandKind, Measures, Trial, WordMap, commands, demonstrated, measure, path_distance,
+    word_map,
 };
 
 use crate::lexicon::{Dictionary, Gesture, WordId, WordKind};

@@ -32,6 +32,17 @@ pub struct Command {
     pub object: Option<u8>,
 }
 
+/// The distinct gestures and the distinct objects of `demos`, each in order.
+pub fn demonstrated(demos: &[Demonstration]) -> (Vec<Gesture>, Vec<u8>) {
+    let mut gestures: Vec<Gesture> = demos.iter().map(|d| d.gesture).collect();
+    gestures.sort();
+    gestures.dedup();
+    let mut objects: Vec<u8> = demos.iter().map(|d| d.object).collect();
+    objects.sort();
+    objects.dedup();
+    (gestures, objects)
+}
+
 /// The test phase's commands for a robot that heard `demos`: every demonstrated (verb,
 /// noun) pair; every pair of a heard verb and a heard noun never heard together that the arm
 /// can make (`planned`); every heard verb alone; every heard noun alone. `phrase` gives the
@@ -43,12 +54,7 @@ pub fn commands(
     noun: impl Fn(u8) -> WordId,
     planned: impl Fn(Gesture, u8) -> bool,
 ) -> Vec<Command> {
-    let mut gestures: Vec<Gesture> = demos.iter().map(|d| d.gesture).collect();
-    gestures.sort();
-    gestures.dedup();
-    let mut objects: Vec<u8> = demos.iter().map(|d| d.object).collect();
-    objects.sort();
-    objects.dedup();
+    let (gestures, objects) = demonstrated(demos);
     let heard = |g, o| demos.iter().any(|d| d.gesture == g && d.object == o);
     let pair = |kind, g, o| Command {
         kind,
