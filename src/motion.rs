@@ -8,7 +8,7 @@ use crate::kinematics::{Body, BodyError, Chain, Ik, Unreachable};
 use crate::lexicon::Gesture;
 use crate::placement::Table;
 use glam::DVec3;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// An arm of a body: the chain to its tip and the joint of its gripper.
 #[derive(Clone, Debug, PartialEq)]
@@ -104,7 +104,7 @@ impl Default for Scene {
 }
 
 /// A sampled gesture: joint angles per step (arm joints then gripper) and the tip's path.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Trajectory {
     /// Joint positions, one row of `dof` values per step.
     pub angles: Vec<Vec<f64>>,

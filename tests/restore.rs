@@ -88,6 +88,17 @@ fn a_reshuffled_population_on_a_shared_table_resumes_where_it_stopped() {
     resumes_exactly(&setup, 30, 120);
 }
 
+/// Gestures played by motors in rapier scenes.
+const DYNAMIC: (&str, &str) = ("physics: kinematic,", "physics: dynamic,");
+
+#[test]
+fn a_world_in_dynamic_physics_resumes_with_its_rapier_scenes() {
+    // Objects taken and given fall where physics lets them, and later gestures are planned
+    // to where they lie: the scenes and those plans are part of the state.
+    let setup = scenario_with("paper_motor.ron", &[DYNAMIC], 2);
+    resumes_exactly(&setup, 90, 130);
+}
+
 #[test]
 fn a_verb_model_resumes_with_its_demonstrations_and_trains_the_same() {
     let short = ("epochs: 2000,", "epochs: 40,");
@@ -107,15 +118,12 @@ fn states_that_are_not_a_world_are_refused() {
     let setup = scenario_with("paper_motor.ron", &[], 2);
     let state = snapshot(&mut world_after(&setup, 10));
 
-    let dynamic = scenario_with(
-        "paper_motor.ron",
-        &[("physics: kinematic,", "physics: dynamic,")],
-        1,
-    );
-    assert_eq!(
-        restore(dynamic, 0, &state).err(),
-        Some(RestoreError::DynamicPhysics)
-    );
+    // A kinematic world's state has no rapier scenes for a dynamic scenario.
+    let dynamic = scenario_with("paper_motor.ron", &[DYNAMIC], 1);
+    assert!(matches!(
+        restore(dynamic, 0, &state),
+        Err(RestoreError::Misfit { .. })
+    ));
     assert_eq!(
         restore(setup.clone(), 5, &state).err(),
         Some(RestoreError::NoCondition(5))

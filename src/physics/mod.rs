@@ -55,11 +55,38 @@ impl std::str::FromStr for Physics {
 }
 
 /// One rapier world holding `scenes` robot scenes side by side, each the same body, arm and
-/// table of objects, far enough apart not to meet.
+/// table of objects, far enough apart not to meet. Serialized, it is everything the world
+/// needs to step on as it would have (rapier's pipelines are scratch space, made anew).
+#[derive(Serialize, Deserialize)]
 pub struct Lab {
     world: PhysicsWorld,
     rigs: Vec<Rig>,
     dynamics: Dynamics,
+}
+
+impl Clone for Lab {
+    /// The same scenes in the same state; rapier's pipelines are scratch space, made anew.
+    fn clone(&self) -> Self {
+        let w = &self.world;
+        let world = PhysicsWorld {
+            gravity: w.gravity,
+            integration_parameters: w.integration_parameters,
+            islands: w.islands.clone(),
+            broad_phase: w.broad_phase.clone(),
+            narrow_phase: w.narrow_phase.clone(),
+            bodies: w.bodies.clone(),
+            colliders: w.colliders.clone(),
+            impulse_joints: w.impulse_joints.clone(),
+            multibody_joints: w.multibody_joints.clone(),
+            soft_bodies: w.soft_bodies.clone(),
+            ..PhysicsWorld::new()
+        };
+        Self {
+            world,
+            rigs: self.rigs.clone(),
+            dynamics: self.dynamics,
+        }
+    }
 }
 
 impl Lab {
@@ -90,6 +117,11 @@ impl Lab {
             rigs,
             dynamics,
         }
+    }
+
+    /// Number of robot scenes.
+    pub fn scenes(&self) -> usize {
+        self.rigs.len()
     }
 
     /// Sets scene `scene`'s motor targets to `pose` (the arm's movable joints in order, then

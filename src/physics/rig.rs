@@ -70,13 +70,14 @@ impl Dynamics {
 }
 
 /// An object the tip holds: its index and its pose in the tip's frame.
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, Serialize, Deserialize)]
 struct Held {
     object: usize,
     grip: Pose,
 }
 
 /// One robot scene's handles.
+#[derive(Clone, Serialize, Deserialize)]
 pub(super) struct Rig {
     /// Where the robot's root stands in the world.
     origin: Vec3,

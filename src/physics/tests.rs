@@ -153,3 +153,24 @@ fn scenes_in_one_world_do_not_meet() {
         assert!(lab.object(scene, 0).distance(OBJECTS[0]) < 0.01);
     }
 }
+
+#[test]
+fn a_copied_or_read_back_lab_steps_on_as_the_original() {
+    let (body, arm) = reachy();
+    let take = gesture(&body, &arm, Gesture::Take);
+    let mut original = lab(&body, &arm, 1);
+    // Stopped halfway through a take: the object held, the arm moving.
+    original.perform(0, &take[..32]);
+    assert_eq!(original.held(0), Some(0));
+    let mut copy = original.clone();
+    let text = ron::to_string(&original).expect("a lab serializes");
+    let mut read: Lab = ron::from_str(&text).expect("a lab reads back");
+    let rest_of = |lab: &mut Lab| {
+        let path = lab.perform(0, &take[32..]);
+        lab.let_go(0);
+        (path, lab.object(0, 0), lab.joints(0))
+    };
+    let expected = rest_of(&mut original);
+    assert_eq!(rest_of(&mut copy), expected, "cloned");
+    assert_eq!(rest_of(&mut read), expected, "read back from RON");
+}

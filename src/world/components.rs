@@ -24,13 +24,31 @@ use std::sync::Arc;
 
 /// A robot's rapier scene, in `dynamic` physics only: its arm and its table's objects, and
 /// the gestures planned to objects that physics left off the scenario's places.
-#[derive(Component)]
+#[derive(Component, Clone, Serialize, Deserialize)]
 pub struct Workspace {
     /// The rapier scene (one robot scene).
     pub lab: Box<Lab>,
     /// By object index: every gesture (by `Gesture as usize`) planned to where the object
     /// stands, while it stands at a [`Place::Free`]; `None` where the arm cannot make it.
     pub plans: Vec<[Option<Trajectory>; 4]>,
+}
+
+impl PartialEq for Workspace {
+    /// Equal when they serialize alike: rapier's sets do not compare, but everything they
+    /// hold is in their serialized form.
+    fn eq(&self, other: &Self) -> bool {
+        let text = |w: &Self| ron::to_string(w).ok();
+        self.plans == other.plans && text(self) == text(other)
+    }
+}
+
+impl std::fmt::Debug for Workspace {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Workspace")
+            .field("scenes", &self.lab.scenes())
+            .field("plans", &self.plans)
+            .finish_non_exhaustive()
+    }
 }
 
 /// Which repetition and which robot of it an entity is.

@@ -15,11 +15,6 @@ use thiserror::Error;
 /// Why a state cannot be made a world again.
 #[derive(Clone, Debug, PartialEq, Eq, Error)]
 pub enum RestoreError {
-    /// The scenario plays its gestures in rapier scenes, which the state does not hold.
-    #[error(
-        "a world in dynamic physics cannot be restored: its rapier scenes are not part of the state"
-    )]
-    DynamicPhysics,
     /// The condition index is not one of the scenario's.
     #[error("the scenario has no condition {0}")]
     NoCondition(usize),
@@ -65,17 +60,15 @@ enum Saved {
 }
 
 /// The world of condition `condition` of `setup` in state `state`: every entity with the id
-/// it had, every component as it was, the clock and revisions too. The test phase's commands
-/// and trials are not part of the state (they are made after the last iteration); the
-/// `Threading` resource is the default, for the caller to set.
+/// it had, every component as it was (rapier scenes included, in dynamic physics), the clock
+/// and revisions too. The test phase's commands and trials are not part of the state (they
+/// are made after the last iteration); the `Threading` resource is the default, for the
+/// caller to set.
 pub fn restore(
     setup: Arc<Setup>,
     condition: usize,
     state: &WorldState,
 ) -> Result<World, RestoreError> {
-    if setup.robot.physics == Physics::Dynamic {
-        return Err(RestoreError::DynamicPhysics);
-    }
     if condition >= setup.conditions.len() {
         return Err(RestoreError::NoCondition(condition));
     }
@@ -181,8 +174,8 @@ fn check_links(
     Ok(())
 }
 
-/// Every robot of `state` has the scenario's objects, needs and verb model, and a Q-table
-/// with a column per arm: what the systems rely on.
+/// Every robot of `state` has the scenario's objects, needs, verb model and physics, and a
+/// Q-table with a column per arm: what the systems rely on.
 fn check_fit(setup: &Setup, state: &WorldState) -> Result<(), RestoreError> {
     let mut needs_of: HashMap<Entity, Vec<u8>> = HashMap::new();
     for n in &state.needs {
@@ -216,6 +209,12 @@ fn check_fit(setup: &Setup, state: &WorldState) -> Result<(), RestoreError> {
             return misfit(
                 "a verb model where the scenario has none, or none where it has one".into(),
             );
+        }
+        if r.workspace.is_some() != (setup.robot.physics == Physics::Dynamic) {
+            return misfit(format!(
+                "a rapier scene in {:?} physics, or none in dynamic physics",
+                setup.robot.physics
+            ));
         }
         let (arms, columns) = (r.repertoire.0.len(), r.memory.0.table().arms());
         if arms != columns {
@@ -254,6 +253,9 @@ fn spawn_robot(world: &mut World, setup: &Setup, r: &RobotState) -> Entity {
         r.waits,
     );
     let mut robot = world.spawn((senses, mind, turn));
+    if let Some(workspace) = &r.workspace {
+        robot.insert(workspace.clone());
+    }
     if let Some(verbs) = &r.verbs {
         robot.insert((verbs.clone(), Instructions::default(), Trials::default()));
     }

@@ -33,6 +33,9 @@ pub struct RobotState {
     /// The verb model, its Adam state and demonstrations, where the scenario has one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub verbs: Option<Verbs>,
+    /// The robot's rapier scene and its plans to moved objects, in dynamic physics.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub workspace: Option<Workspace>,
 }
 
 /// A need entity and its components.
@@ -120,6 +123,7 @@ pub fn snapshot(world: &mut World) -> WorldState {
                 &History,
                 &Waits,
                 Option<&Verbs>,
+                Option<&Workspace>,
             ),
         )>()
         .iter(world)
@@ -145,6 +149,7 @@ pub fn snapshot(world: &mut World) -> WorldState {
             history: c.4.clone(),
             waits: *c.5,
             verbs: c.6.cloned(),
+            workspace: c.7.cloned(),
         })
         .collect();
     let mut motivations = world.query::<&Motivation>();
