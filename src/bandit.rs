@@ -17,28 +17,100 @@ pub fn discounted_update(q: f32, reward: f32, h: f32) -> f32 {
 /// Draws from `rng` only when there is a tie, so a tie-free choice consumes no randomness.
 #[inline]
 pub fn argmax_random_tie<R: Rng + ?Sized>(values: &[f32], rng: &mut R) -> Option<usize> {
-    let (mut best, mut best_value) = (0, *values.first()?);
-    let mut ties = 1u32;
-    for (i, &v) in values.iter().enumerate().skip(1) {
-        let better = v > best_value;
-        ties = if better {
-            1
-        } else {
-            ties + u32::from(v == best_value)
-        };
-        best = if better { i } else { best };
-        best_value = if better { v } else { best_value };
+    let first = *values.first()?;
+    if values.len() <= 64 {
+        // A row of the usual size: where its maxima stand, as the bits of one word.
+        let mut maxima = maxima(values, first);
+        let ties = maxima.count_ones();
+        if ties > 1 {
+            for _ in 0..rng.random_range(0..ties) {
+                maxima &= maxima - 1;
+            }
+        }
+        return Some(maxima.trailing_zeros() as usize);
     }
-    if ties == 1 {
-        return Some(best);
-    }
-    let pick = rng.random_range(0..ties) as usize;
+    let top = values.iter().fold(first, |m, &v| if v > m { v } else { m });
+    let ties = values.iter().map(|&v| u32::from(v == top)).sum::<u32>();
+    let pick = if ties == 1 {
+        0
+    } else {
+        rng.random_range(0..ties)
+    };
     values
         .iter()
         .enumerate()
-        .filter(|&(_, &v)| v == best_value)
-        .nth(pick)
+        .filter(|&(_, &v)| v == top)
+        .nth(pick as usize)
         .map(|(i, _)| i)
+}
+
+/// Bit i set where `values[i]` (1 to 64 values, the first being `first`) is the largest.
+#[inline]
+fn maxima(values: &[f32], first: f32) -> u64 {
+    // SAFETY: SSE is part of the x86_64 baseline: every CPU this code runs on has it.
+    #[cfg(target_arch = "x86_64")]
+    unsafe {
+        sse::maxima(values, first)
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let top = values.iter().fold(first, |m, &v| if v > m { v } else { m });
+        (values.iter().enumerate())
+            .filter(|&(_, &v)| v == top)
+            .fold(0, |bits, (i, _)| bits | 1 << i)
+    }
+}
+
+/// The greedy choice's scan four values at a time, in SSE (which every x86_64 has).
+#[cfg(target_arch = "x86_64")]
+mod sse {
+    use std::arch::x86_64::*;
+
+    /// The four values of `quad`.
+    #[inline]
+    #[target_feature(enable = "sse")]
+    fn load(quad: &[f32; 4]) -> __m128 {
+        // SAFETY: `quad` is four readable floats; the load needs no alignment.
+        unsafe { _mm_loadu_ps(quad.as_ptr()) }
+    }
+
+    /// The values of `rest` (fewer than four), `pad` after them.
+    #[inline]
+    #[target_feature(enable = "sse")]
+    fn load_rest(rest: &[f32], pad: f32) -> __m128 {
+        match *rest {
+            [a] => _mm_set_ps(pad, pad, pad, a),
+            [a, b] => _mm_set_ps(pad, pad, b, a),
+            [a, b, c] => _mm_set_ps(pad, c, b, a),
+            _ => _mm_set1_ps(pad),
+        }
+    }
+
+    /// Bit i set where `values[i]` (1 to 64 values, the first being `first`) is the
+    /// largest.
+    #[inline]
+    #[target_feature(enable = "sse")]
+    pub(super) fn maxima(values: &[f32], first: f32) -> u64 {
+        let (quads, rest) = values.as_chunks::<4>();
+        let mut top = load_rest(rest, first);
+        for quad in quads {
+            top = _mm_max_ps(top, load(quad));
+        }
+        // The largest of the four lanes, in every lane.
+        top = _mm_max_ps(top, _mm_shuffle_ps::<0b10_11_00_01>(top, top));
+        top = _mm_max_ps(top, _mm_shuffle_ps::<0b01_00_11_10>(top, top));
+        let mut bits = 0u64;
+        for (k, quad) in quads.iter().enumerate() {
+            let equal = _mm_cmpeq_ps(load(quad), top);
+            bits |= (_mm_movemask_ps(equal) as u64) << (4 * k);
+        }
+        if !rest.is_empty() {
+            // The padding is NaN, which equals nothing.
+            let equal = _mm_cmpeq_ps(load_rest(rest, f32::NAN), top);
+            bits |= (_mm_movemask_ps(equal) as u64) << (4 * quads.len());
+        }
+        bits
+    }
 }
 
 /// Action values: one row per key, one column per arm, row-major with a fixed column capacity
@@ -269,6 +341,16 @@ mod tests {
     }
 
     #[test]
+    fn ties_past_the_sixty_fourth_value_are_chosen_too() {
+        let mut rng = stream(1, 0, 0, Role::Robot, 0);
+        let row = [1.0f32; 70];
+        let picks: Vec<usize> = (0..3_000)
+            .map(|_| argmax_random_tie(&row, &mut rng).unwrap())
+            .collect();
+        assert!(picks.iter().any(|&i| i >= 64) && picks.iter().all(|&i| i < 70));
+    }
+
+    #[test]
     fn a_unique_maximum_is_chosen_without_randomness() {
         let mut rng = stream(1, 0, 0, Role::Robot, 0);
         let before = rng.clone();
@@ -382,6 +464,27 @@ mod tests {
             let mut rng = stream(seed, 0, 0, Role::Robot, 0);
             let i = argmax_random_tie(&values, &mut rng).unwrap();
             prop_assert!(values.iter().all(|&v| v <= values[i]));
+        }
+
+        #[test]
+        fn greedy_choice_scans_as_one_value_at_a_time_does(
+            values in proptest::collection::vec(-3i8..3, 1..80),
+            zeros in proptest::collection::vec(proptest::bool::ANY, 80),
+            seed in 0u64..1000,
+        ) {
+            // Small integers make ties common; both signs of zero compare equal.
+            let values: Vec<f32> = (values.iter().zip(&zeros))
+                .map(|(&v, &negative)| if v == 0 && negative { -0.0 } else { f32::from(v) })
+                .collect();
+            let (mut rng, mut reference_rng) = (stream(seed, 0, 0, Role::Robot, 0), stream(seed, 0, 0, Role::Robot, 0));
+            let reference = {
+                let top = values.iter().fold(values[0], |m, &v| if v > m { v } else { m });
+                let maxima: Vec<usize> = (0..values.len()).filter(|&i| values[i] == top).collect();
+                let pick = if maxima.len() == 1 { 0 } else { reference_rng.random_range(0..maxima.len() as u32) as usize };
+                maxima[pick]
+            };
+            prop_assert_eq!(argmax_random_tie(&values, &mut rng), Some(reference));
+            prop_assert_eq!(rng, reference_rng, "the same draws");
         }
     }
 }
