@@ -107,7 +107,7 @@ impl Default for TestPhase {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Axis {
-    /// The field, e.g. `population.capacity` (see [`sweep::FIELDS`]).
+    /// The field, e.g. `population.capacity` (see [`FIELDS`](crate::scenario::sweep::FIELDS)).
     pub field: String,
     /// Its values, in order: numbers, `true`/`false` or names, as the field takes.
     pub values: Vec<AxisValue>,
