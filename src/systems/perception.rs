@@ -30,10 +30,7 @@ pub fn perceive(
         mut percept,
     )| {
         if percept.presence_revision != presence.0 {
-            let present = caregivers.get(cared_by.0).is_ok_and(|p| p.present);
-            if percept.caregiver_present != present {
-                percept.caregiver_present = present;
-            }
+            percept.caregiver_present = caregivers.get(cared_by.0).is_ok_and(|p| p.present);
             percept.presence_revision = presence.0;
         }
         if every_step || percept.revision != revision.0 {

@@ -37,8 +37,10 @@ impl PartialEq for Workspace {
     /// Equal when they serialize alike: rapier's sets do not compare, but everything they
     /// hold is in their serialized form.
     fn eq(&self, other: &Self) -> bool {
-        let text = |w: &Self| ron::to_string(w).ok();
-        self.plans == other.plans && text(self) == text(other)
+        match (ron::to_string(self), ron::to_string(other)) {
+            (Ok(a), Ok(b)) => a == b,
+            _ => false,
+        }
     }
 }
 
