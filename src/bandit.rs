@@ -18,21 +18,85 @@ pub fn discounted_update(q: f32, reward: f32, h: f32) -> f32 {
 /// Draws from `rng` only when there is a tie, once: the pick among the tied values, in index
 /// order. A tie-free choice consumes no randomness.
 pub fn argmax_random_tie<R: Rng + ?Sized>(values: &[f32], rng: &mut R) -> Option<usize> {
-    let (mut top, mut first, mut ties) = (*values.first()?, 0, 0u32);
-    for (i, &v) in values.iter().enumerate() {
-        if v > top {
-            (top, first, ties) = (v, i, 1);
-        } else if v == top {
-            ties += 1;
+    if values.is_empty() {
+        return None;
+    }
+    if values.len() > 64 {
+        return argmax_long(values, rng);
+    }
+    let mut maxima = maxima_of(values);
+    if maxima & (maxima - 1) != 0 {
+        let pick = rng.random_range(0..maxima.count_ones());
+        for _ in 0..pick {
+            maxima &= maxima - 1;
         }
     }
-    if ties == 1 {
-        return Some(first);
+    Some(maxima.trailing_zeros() as usize)
+}
+
+/// [`argmax_random_tie`] for rows longer than a mask holds: the same result and draws.
+fn argmax_long<R: Rng + ?Sized>(values: &[f32], rng: &mut R) -> Option<usize> {
+    let top = values
+        .iter()
+        .copied()
+        .reduce(|m, v| if v > m { v } else { m })?;
+    let ties = values.iter().filter(|&&v| v == top).count() as u32;
+    let pick = if ties > 1 {
+        rng.random_range(0..ties)
+    } else {
+        0
+    };
+    (values.iter().enumerate())
+        .filter(|&(_, &v)| v == top)
+        .nth(pick as usize)
+        .map(|(i, _)| i)
+}
+
+/// The maxima of 1 to 64 values, as bits (bit i: `values[i]` is a largest value).
+fn maxima_of(values: &[f32]) -> u64 {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: SSE is part of every x86_64 (the target's baseline), so the CPU has it.
+    return unsafe { maxima(values) };
+    #[cfg(not(target_arch = "x86_64"))]
+    return maxima_plain(values);
+}
+
+/// The maxima of 1 to 64 values, as bits: [`maxima_plain`] four values at a time, with SSE
+/// (about a third of the instructions, for a Q-table row).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "sse")]
+fn maxima(values: &[f32]) -> u64 {
+    use std::arch::x86_64::*;
+    let (chunks, rest) = values.as_chunks::<4>();
+    let load = |c: &[f32; 4]| _mm_setr_ps(c[0], c[1], c[2], c[3]);
+    let mut top = _mm_set1_ps(values[0]);
+    for c in chunks {
+        top = _mm_max_ps(top, load(c));
     }
-    let pick = rng.random_range(0..ties) as usize;
-    (first..values.len())
-        .filter(|&i| values[i] == top)
-        .nth(pick)
+    let top = _mm_max_ps(top, _mm_movehl_ps(top, top));
+    let top = _mm_max_ss(top, _mm_shuffle_ps::<1>(top, top));
+    let top = rest
+        .iter()
+        .fold(_mm_cvtss_f32(top), |m, &v| if v > m { v } else { m });
+    let mut maxima = 0u64;
+    for (j, c) in chunks.iter().enumerate() {
+        let bits = _mm_movemask_ps(_mm_cmpeq_ps(load(c), _mm_set1_ps(top)));
+        maxima |= (bits as u64) << (4 * j);
+    }
+    for (i, &v) in (4 * chunks.len()..).zip(rest) {
+        maxima |= u64::from(v == top) << i;
+    }
+    maxima
+}
+
+/// The maxima of 1 to 64 values, as bits, one value at a time.
+#[cfg_attr(target_arch = "x86_64", allow(dead_code))]
+fn maxima_plain(values: &[f32]) -> u64 {
+    let top = values
+        .iter()
+        .copied()
+        .fold(values[0], |m, v| if v > m { v } else { m });
+    (values.iter().enumerate()).fold(0, |bits, (i, &v)| bits | u64::from(v == top) << i)
 }
 
 /// Action values: one row per key, one column per arm, row-major with a fixed column capacity
@@ -386,6 +450,17 @@ mod tests {
             let mut rng = stream(seed, 0, 0, Role::Robot, 0);
             let i = argmax_random_tie(&values, &mut rng).unwrap();
             prop_assert!(values.iter().all(|&v| v <= values[i]));
+        }
+
+        #[test]
+        fn maxima_match_the_plain_scan(
+            values in proptest::collection::vec(-3i8..3, 1..65),
+            zeros in proptest::collection::vec(proptest::bool::ANY, 64),
+        ) {
+            let values: Vec<f32> = (values.iter().zip(&zeros))
+                .map(|(&v, &negative)| if v == 0 && negative { -0.0 } else { f32::from(v) / 4.0 })
+                .collect();
+            prop_assert_eq!(maxima_of(&values), maxima_plain(&values));
         }
 
         #[test]
