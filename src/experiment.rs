@@ -131,7 +131,10 @@ pub fn run_batch(
     }
     world::reserve_histories(&mut world);
     let threads = bevy_tasks::ComputeTaskPool::try_get().map_or(1, |pool| pool.thread_num());
-    world.resource_mut::<Threading>().parallel = robots >= PARALLEL_ROBOTS && threads > 1;
+    *world.resource_mut::<Threading>() = Threading {
+        parallel: robots >= PARALLEL_ROBOTS && threads > 1,
+        prefetch: robots >= PARALLEL_ROBOTS,
+    };
     let mut schedule = systems::schedule();
     let iterations = u64::from(setup.iterations);
     if setup.population.capacity == 0 {

@@ -43,18 +43,24 @@ pub fn act(
         mut attempt,
         mut workspace,
     )| {
-        ahead(surroundings);
-        *attempt = match intent.act {
+        if threading.prefetch {
+            ahead(surroundings);
+        }
+        *attempt.bypass_change_detection() = match intent.act {
             Act::Gesture(gesture, target) => {
                 // What the arm can do, whatever the robot judged.
                 let within = percept.on_table & reach.reachable & (1 << target) != 0;
                 let mut reached = !gesture.needs_reach() || within;
                 let object = usize::from(target);
-                let place = surroundings
-                    .0
-                    .get(object)
-                    .and_then(|&o| objects.get(o).ok())
-                    .map_or(Place::Known(target), |w| w.0);
+                // An object that is not away (see `Reach::away`) stands at its home.
+                let place = match reach.away & (1 << target) {
+                    0 => Place::Known(target),
+                    _ => surroundings
+                        .0
+                        .get(object)
+                        .and_then(|&o| objects.get(o).ok())
+                        .map_or(Place::Known(target), |w| w.0),
+                };
                 let (lab, plans) = match workspace.as_deref_mut() {
                     Some(Workspace { lab, plans }) => (Some(lab), Some(plans)),
                     None => (None, None),

@@ -34,6 +34,11 @@ pub fn respond(
         mut rng,
         mut attention,
     )| {
+        let (mind, rng, attention) = (
+            mind.bypass_change_detection(),
+            &mut rng.bypass_change_detection().0,
+            attention.bypass_change_detection(),
+        );
         let count = wards.len();
         let start = attention.next as usize % count.max(1);
         let mut served = 0;
@@ -48,6 +53,7 @@ pub fn respond(
             else {
                 continue;
             };
+            let exchange = exchange.bypass_change_detection();
             *exchange = Exchange::default();
             if !attendance.present || !asks(intent.act, attempt.reached) {
                 continue;
@@ -64,7 +70,7 @@ pub fn respond(
                 percept.on_table,
                 &setup.dictionary,
                 setup.caregiver.understands_names,
-                &mut rng.0,
+                rng,
             );
             *exchange = Exchange {
                 stimulus: answer.stimulus,

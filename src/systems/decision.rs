@@ -42,9 +42,16 @@ pub fn decide(
         mut rng,
         mut intent,
     )| {
-        ahead(&*memory);
-        ahead(affordance);
-        ahead(repertoire);
+        if threading.prefetch {
+            ahead(&*memory);
+            ahead(affordance);
+            ahead(repertoire);
+        }
+        let (memory, rng, intent) = (
+            memory.bypass_change_detection(),
+            &mut rng.bypass_change_detection().0,
+            intent.bypass_change_detection(),
+        );
         let Some(need) = motivation.active.filter(|_| turns.0 < setup.iterations) else {
             intent.act = Act::Idle;
             return;
@@ -56,7 +63,6 @@ pub fn decide(
             needs,
             count,
         );
-        let rng = &mut rng.0;
         let row = memory.0.row_for(context, |row| {
             for q in row {
                 *q = if high > low {

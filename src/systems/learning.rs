@@ -49,9 +49,11 @@ pub fn learn(
         mut affordance,
         mut naming,
     )| {
-        ahead(&*naming);
-        ahead(&*affordance);
-        ahead(&*memory);
+        if threading.prefetch {
+            ahead(&*naming);
+            ahead(&*affordance);
+            ahead(&*memory);
+        }
         let (Some(need), Act::Say(_) | Act::Gesture(..), false) =
             (motivation.active, intent.act, exchange.waiting)
         else {
@@ -68,14 +70,14 @@ pub fn learn(
             name_heard: feedback.name_heard,
         };
         let learner = Learner {
-            memory: &mut memory.0,
-            arms: &mut repertoire.0,
-            lexicon: &mut lexicon.0,
-            affordance: &mut affordance.0,
-            naming: &mut naming.0,
+            memory: &mut memory.bypass_change_detection().0,
+            arms: &mut repertoire.bypass_change_detection().0,
+            lexicon: &mut lexicon.bypass_change_detection().0,
+            affordance: &mut affordance.bypass_change_detection().0,
+            naming: &mut naming.bypass_change_detection().0,
         };
         robot::learn(learner, &turn, setup);
-        turns.0 += 1;
+        turns.bypass_change_detection().0 += 1;
     });
 }
 

@@ -25,10 +25,10 @@ pub fn record(
         mut waits,
     )| {
         if exchange.waiting {
-            waits.0 += 1;
+            waits.bypass_change_detection().0 += 1;
         } else if let (Some(need), Act::Say(_) | Act::Gesture(..)) = (motivation.active, intent.act)
         {
-            history.0.push(Step {
+            history.bypass_change_detection().0.push(Step {
                 need,
                 satisfied: feedback.satisfied,
             });

@@ -54,6 +54,7 @@ pub fn redeal(world: &mut World) {
 /// Sets each caregiver's presence from its schedule.
 pub fn update_presence(clock: Res<Clock>, mut caregivers: Query<&mut Attendance>) {
     for mut attendance in &mut caregivers {
+        let attendance = attendance.bypass_change_detection();
         attendance.present = attendance.schedule.present_at(clock.0);
     }
 }
@@ -68,7 +69,8 @@ pub fn draw_needs(
     let count = rules.setup.needs.len();
     each!(threading, robots, |(mut motivation, feedback, mut rng)| {
         if motivation.active.is_none() || feedback.satisfied {
-            motivation.active = Some(draw_need(count, &mut rng.0) as u8);
+            let rng = &mut rng.bypass_change_detection().0;
+            motivation.bypass_change_detection().active = Some(draw_need(count, rng) as u8);
         }
     });
 }

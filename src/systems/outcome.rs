@@ -5,8 +5,8 @@ use super::prefetch::ahead;
 use crate::caregiver::Stimulus;
 use crate::expression::Feeling;
 use crate::world::{
-    Affords, Attempt, Attendance, Attention, Clock, Exchange, Feedback, InUse, Mind, Motivation,
-    RobotId, Rules, Surroundings, Threading, Wards,
+    Attempt, Attendance, Attention, Clock, Exchange, Feedback, InUse, Mind, Motivation, RobotId,
+    Rules, Surroundings, Threading, Wards,
 };
 use bevy_ecs::prelude::*;
 
@@ -43,13 +43,13 @@ pub fn claim_objects(
 }
 
 /// Settles each robot's iteration: the object it ended up with (the one handed over, else the
-/// one it took, unless another robot got it first), whether that satisfies its need, and
-/// the reward.
+/// one it took, unless another robot got it first), whether that satisfies its need (what an
+/// object affords is the scenario's), and the reward.
 pub fn settle(
     rules: Res<Rules>,
     threading: Res<Threading>,
     clock: Res<Clock>,
-    objects: Query<(&Affords, &InUse)>,
+    objects: Query<&InUse>,
     mut robots: Query<(
         Entity,
         &Motivation,
@@ -59,7 +59,9 @@ pub fn settle(
         &mut Feedback,
     )>,
 ) {
-    let params = &rules.setup.robot;
+    let setup = &rules.setup;
+    // Only where objects leave the table can another robot have got one first.
+    let contested = setup.population.in_use_steps > 0;
     each!(threading, robots, |(
         robot,
         motivation,
@@ -68,26 +70,29 @@ pub fn settle(
         exchange,
         mut feedback,
     )| {
-        ahead(surroundings);
+        if threading.prefetch {
+            ahead(surroundings);
+        }
+        let feedback = feedback.bypass_change_detection();
         if exchange.waiting {
             *feedback = Feedback::default();
             return;
         }
-        let wanted = exchange.given.or(attempt.taken);
-        let object = wanted
-            .and_then(|o| surroundings.0.get(usize::from(o)))
-            .and_then(|&o| objects.get(o).ok());
         // An object off the table since this step is its winner's alone.
-        let obtained = wanted.filter(|_| {
-            object.is_none_or(|(_, in_use)| in_use.until <= clock.0 || in_use.by == Some(robot))
+        let obtained = exchange.given.or(attempt.taken).filter(|&o| {
+            !contested
+                || surroundings.0.get(usize::from(o)).is_none_or(|&o| {
+                    (objects.get(o).ok())
+                        .is_none_or(|in_use| in_use.until <= clock.0 || in_use.by == Some(robot))
+                })
         });
-        let satisfied = match (obtained, motivation.active, object) {
-            (Some(_), Some(need), Some((affords, _))) => affords.0 == need,
+        let satisfied = match (obtained, motivation.active) {
+            (Some(object), Some(need)) => setup.objects[usize::from(object)].affords == need,
             _ => false,
         };
         *feedback = Feedback {
             obtained,
-            reward: params.reward(satisfied),
+            reward: setup.robot.reward(satisfied),
             satisfied,
             shown: Some(if satisfied {
                 Feeling::Satisfied
@@ -118,6 +123,7 @@ pub fn observe(
         if !attendance.present {
             return;
         }
+        let mind = mind.bypass_change_detection();
         let (mut from_memory, mut misled) = (0, 0);
         for &robot in wards.collection() {
             // SAFETY: a robot is in exactly one caregiver's `Wards` (`CaredBy` is a
@@ -138,10 +144,11 @@ pub fn observe(
                 }
             }
             if names && feedback.satisfied && exchange.given.is_some() {
-                feedback.name_heard = exchange.given;
+                feedback.bypass_change_detection().name_heard = exchange.given;
             }
         }
         if from_memory > 0 {
+            let attention = attention.bypass_change_detection();
             attention.from_memory += from_memory;
             attention.misled += misled;
         }

@@ -19,7 +19,7 @@ pub fn see_table(
                 on_table |= 1 << i;
             }
         }
-        percept.on_table = on_table;
+        percept.bypass_change_detection().on_table = on_table;
     });
 }
 
@@ -32,6 +32,7 @@ pub fn perceive(
     mut robots: Query<(&CaredBy, &Reach, &mut Percept)>,
 ) {
     each!(threading, robots, |(cared_by, reach, mut percept)| {
+        let percept = percept.bypass_change_detection();
         percept.caregiver_present = caregivers.get(cared_by.0).is_ok_and(|a| a.present);
         percept.within_reach = percept.on_table & reach.judged;
     });

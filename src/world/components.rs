@@ -344,12 +344,15 @@ pub struct Attendance {
 #[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Clock(pub u32);
 
-/// Whether per-robot systems spread their robots over the compute task pool; set when the
-/// world is large enough for that to pay (results are the same either way).
+/// How per-robot systems walk their robots; set when the world is large enough for each to
+/// pay (results are the same either way).
 #[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Threading {
     /// Run per-robot systems in parallel.
     pub parallel: bool,
+    /// Hint the cache to fetch the robots a system reaches next: worth it where the robots'
+    /// state does not fit in cache.
+    pub prefetch: bool,
 }
 
 /// The validated scenario and the condition this world plays.
