@@ -4,29 +4,33 @@
 use serde::{Deserialize, Serialize};
 use smallvec::SmallVec;
 
-/// Outputs are stored in lanes of this many, so that every update is a run of full lanes; a
-/// [`Batch`] scores this many samples at once.
+/// A [`Batch`] scores this many samples at once.
 pub const LANES: usize = 8;
 
-/// A single-layer linear network from `inputs` features to `outputs` scores.
+/// Outputs are stored in runs of this many (the width of SSE's vectors, the narrowest on
+/// x86_64), so that every update is a run of whole vectors.
+const RUN: usize = 4;
+
+/// A single-layer linear network from `inputs` features to `outputs` scores, with room for
+/// `N` weights inline (more are stored on the heap).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Lms {
+pub struct Lms<const N: usize> {
     inputs: usize,
     outputs: usize,
-    /// `outputs` rounded up to whole lanes; the padding outputs keep zero weights forever
-    /// (their target is 0 and so is their prediction).
+    /// `outputs` rounded up to whole runs of [`RUN`]; the padding outputs keep zero weights
+    /// forever (their target is 0 and so is their prediction).
     stride: usize,
     /// Learning rate ε (unitless, > 0).
     rate: f32,
     /// Weights, input-major: `weights[i * stride + j]` links input i to output j, so that
     /// one input's contribution to every output is a contiguous run.
-    weights: SmallVec<[f32; 96]>,
+    weights: SmallVec<[f32; N]>,
 }
 
-impl Lms {
+impl<const N: usize> Lms<N> {
     /// A network with all weights zero.
     pub fn new(inputs: usize, outputs: usize, rate: f32) -> Self {
-        let stride = outputs.next_multiple_of(LANES);
+        let stride = outputs.next_multiple_of(RUN);
         Self {
             inputs,
             outputs,
@@ -67,28 +71,28 @@ impl Lms {
     /// One LMS step towards a target that is 1 on the outputs in `hot` (distinct) and 0
     /// elsewhere.
     ///
-    /// Works lane by lane so that the sums for different outputs proceed side by side.
+    /// Works run by run so that the sums for different outputs proceed side by side.
     pub fn train_hot(&mut self, x: &[f32], hot: &[usize]) {
         let (inputs, stride, rate) = (self.inputs, self.stride, self.rate);
         let x = &x[..inputs];
         let weights = &mut self.weights[..inputs * stride];
-        for lane in 0..stride / LANES {
-            let mut step = [0.0f32; LANES];
+        for run in 0..stride / RUN {
+            let mut step = [0.0f32; RUN];
             for (row, &xi) in weights.chunks_exact(stride).zip(x) {
-                let w = &row.as_chunks::<LANES>().0[lane];
-                for k in 0..LANES {
+                let w = &row.as_chunks::<RUN>().0[run];
+                for k in 0..RUN {
                     step[k] += w[k] * xi;
                 }
             }
             for s in &mut step {
                 *s *= -rate;
             }
-            for &j in hot.iter().filter(|&&j| j / LANES == lane) {
-                step[j % LANES] += rate;
+            for &j in hot.iter().filter(|&&j| j / RUN == run) {
+                step[j % RUN] += rate;
             }
             for (row, &xi) in weights.chunks_exact_mut(stride).zip(x) {
-                let w = &mut row.as_chunks_mut::<LANES>().0[lane];
-                for k in 0..LANES {
+                let w = &mut row.as_chunks_mut::<RUN>().0[run];
+                for k in 0..RUN {
                     w[k] += step[k] * xi;
                 }
             }
@@ -158,6 +162,8 @@ impl Batch {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    type Lms = super::Lms<16>;
 
     #[test]
     fn learns_a_linearly_separable_set() {

@@ -19,6 +19,14 @@ pub enum Arm {
     Gesture(Gesture),
 }
 
+/// The affordance perceptron (visual features -> the need an object satisfies), with room
+/// inline for six features and up to four needs, so that it takes three cache lines.
+pub type AffordanceNet = Lms<24>;
+
+/// The naming perceptron (visual features -> word), with room inline for six features and up
+/// to sixteen words a robot can say.
+pub type NamingNet = Lms<96>;
+
 /// A robot's arms, stored inline for the usual repertoire (~20 arms).
 pub type Arms = SmallVec<[Arm; 24]>;
 
@@ -63,7 +71,7 @@ pub fn context_of(
 /// is random, by reservoir sampling over the scores in object order (the draws that fixes are
 /// part of a run's reproducible stream).
 pub fn aim<R: Rng + ?Sized>(
-    affordance: &Lms,
+    affordance: &AffordanceNet,
     need: u8,
     objects: &Batch,
     on_table: u64,
@@ -108,7 +116,7 @@ pub fn aim<R: Rng + ?Sized>(
 /// Calls `visit` with each object on the table (bit i of `on_table`; all of them when none
 /// is) and its affordance score for `need`, in object order.
 fn each_seen(
-    affordance: &Lms,
+    affordance: &AffordanceNet,
     need: u8,
     objects: &Batch,
     on_table: u64,
@@ -192,9 +200,9 @@ pub struct Learner<'a> {
     /// The grounded words.
     pub lexicon: &'a mut WordSet,
     /// Visual features -> need satisfied.
-    pub affordance: &'a mut Lms,
+    pub affordance: &'a mut AffordanceNet,
     /// Visual features -> word.
-    pub naming: &'a mut Lms,
+    pub naming: &'a mut NamingNet,
 }
 
 /// Learns from one answered turn (Algorithm 1's learning step, with `setup`'s parameters):
@@ -383,8 +391,8 @@ mod tests {
         memory: ContextualBandit,
         arms: Arms,
         lexicon: WordSet,
-        affordance: Lms,
-        naming: Lms,
+        affordance: AffordanceNet,
+        naming: NamingNet,
     }
 
     impl Newborn {

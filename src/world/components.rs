@@ -8,12 +8,11 @@ use crate::bandit::ContextualBandit;
 use crate::caregiver::{CaregiverMemory, PresenceSchedule, Stimulus};
 use crate::expression::Feeling;
 use crate::lexicon::{Gesture, WordId, WordSet};
-use crate::lms::Lms;
 use crate::motion::Trajectory;
 use crate::physics::Lab;
 use crate::placement::Place;
 use crate::rng::AgentRng;
-use crate::robot::{Act, Arms};
+use crate::robot::{Act, AffordanceNet, Arms, NamingNet};
 use crate::scenario::{Robot, Setup};
 use crate::verbs::{Command, Trial, VerbLearner};
 use bevy_ecs::prelude::*;
@@ -193,11 +192,11 @@ pub struct Lexicon(pub WordSet);
 
 /// The affordance perceptron: visual features -> need satisfied.
 #[derive(Component, Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Affordance(pub Lms);
+pub struct Affordance(pub AffordanceNet);
 
 /// The naming perceptron: visual features -> word.
 #[derive(Component, Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Naming(pub Lms);
+pub struct Naming(pub NamingNet);
 
 /// This iteration's decision.
 #[derive(Component, Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
