@@ -1,7 +1,6 @@
 //! Action stage: gestures act on objects, and (on tables with one robot) leave them where
 //! they end up.
 
-use super::prefetch::ahead;
 use crate::kinematics::Ik;
 use crate::lexicon::Gesture;
 use crate::motion::{Scene as MotionScene, Trajectory, plan};
@@ -43,9 +42,6 @@ pub fn act(
         mut attempt,
         mut workspace,
     )| {
-        if threading.prefetch {
-            ahead(surroundings);
-        }
         *attempt.bypass_change_detection() = match intent.act {
             Act::Gesture(gesture, target) => {
                 // What the arm can do, whatever the robot judged.

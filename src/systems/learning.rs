@@ -49,8 +49,8 @@ pub fn learn(
         mut affordance,
         mut naming,
     )| {
+        // Not the naming net: it is read only when it trains, a few times in ten turns.
         if threading.prefetch {
-            ahead(&*naming);
             ahead(&*affordance);
             ahead(&*memory);
         }

@@ -1,7 +1,6 @@
 //! Outcome stage: who gets contested objects, what each robot obtained and its reward, and
 //! what its caregiver makes of the robot's antennas.
 
-use super::prefetch::ahead;
 use crate::caregiver::Stimulus;
 use crate::expression::Feeling;
 use crate::world::{
@@ -70,9 +69,6 @@ pub fn settle(
         exchange,
         mut feedback,
     )| {
-        if threading.prefetch {
-            ahead(surroundings);
-        }
         let feedback = feedback.bypass_change_detection();
         if exchange.waiting {
             *feedback = Feedback::default();
