@@ -124,6 +124,14 @@ impl QTable {
         }
     }
 
+    /// A table of `rows` rows of zeros, `arms` arms, and room for `capacity >= arms` arms per
+    /// row.
+    pub fn with_rows(arms: usize, capacity: usize, rows: usize) -> Self {
+        let mut table = Self::new(arms, capacity);
+        table.values = smallvec::smallvec![0.0; rows * capacity];
+        table
+    }
+
     /// Number of rows (keys or contexts).
     pub fn rows(&self) -> usize {
         self.values.len().checked_div(self.capacity).unwrap_or(0)

@@ -33,10 +33,7 @@ impl CaregiverMind {
     /// A caregiver who knows nothing: Q0 = 0 everywhere, except that a gesture at object o
     /// starts with `gesture_prior` on o (the caregiver follows the gesture's referent).
     pub fn new(words: usize, objects: usize, gesture_prior: f32) -> Self {
-        let mut table = QTable::new(objects, objects);
-        for _ in 0..words + Gesture::ALL.len() * objects {
-            table.push_row();
-        }
+        let table = QTable::with_rows(objects, objects, words + Gesture::ALL.len() * objects);
         let mut mind = Self {
             words,
             objects,

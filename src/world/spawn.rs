@@ -67,27 +67,21 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
     let setup = &rules.setup;
     let condition = &setup.conditions[rules.condition];
     let table = |world: &mut World, owner: Option<u32>| -> Vec<Entity> {
-        setup
-            .objects
-            .iter()
-            .enumerate()
-            .map(|(i, o)| {
-                world
-                    .spawn((
-                        ObjectId {
-                            rep,
-                            owner,
-                            index: i as u8,
-                        },
-                        ObjectName(o.name),
-                        Features(setup.sight.of(i as u8).to_vec()),
-                        Affords(o.affords),
-                        Whereabouts(Place::Known(i as u8)),
-                        InUse::default(),
-                    ))
-                    .id()
-            })
-            .collect()
+        let objects = setup.objects.iter().enumerate().map(|(i, o)| {
+            (
+                ObjectId {
+                    rep,
+                    owner,
+                    index: i as u8,
+                },
+                ObjectName(o.name),
+                Features(setup.sight.of(i as u8).to_vec()),
+                Affords(o.affords),
+                Whereabouts(Place::Known(i as u8)),
+                InUse::default(),
+            )
+        });
+        world.spawn_batch(objects).collect()
     };
     let shared = (setup.population.table == TableScope::Shared).then(|| table(world, None));
     let caregivers: Vec<Entity> = (0..setup.population.caregivers)
