@@ -24,6 +24,12 @@
 //! - a caregiver's [`Mind`](crate::world::Mind) and [`Attention`](crate::world::Attention)
 //!   change when it answers (Caregiver, meeting a robot for the first time with a per-robot
 //!   memory) and when it learns from the robot's antennas (Outcome).
+//!
+//! # Change ticks
+//!
+//! No system reads bevy's change ticks (there is no `Changed` or `Added` filter), so the
+//! per-robot and per-caregiver systems write through `bypass_change_detection`: marking every
+//! write would cost two stores and a branch each, several times per robot and step.
 
 // ECS queries name their components in one tuple; splitting them into aliases hides them.
 #![allow(clippy::type_complexity)]
