@@ -104,8 +104,10 @@ fn main() -> ExitCode {
     let mut w = world::new_world(setup.clone(), 0);
     let robots = world::spawn_rep(&mut w, 0).len() as u64;
     world::reserve_histories(&mut w);
-    w.resource_mut::<Threading>().parallel =
-        robots >= experiment::PARALLEL_ROBOTS && threads.unwrap_or(2) > 1;
+    *w.resource_mut::<Threading>() = Threading {
+        parallel: robots >= experiment::PARALLEL_ROBOTS && threads.unwrap_or(2) > 1,
+        prefetch: robots >= experiment::PARALLEL_ROBOTS,
+    };
     println!("spawn {:.3} s", started.elapsed().as_secs_f64());
 
     let mut stages = stages();

@@ -22,8 +22,9 @@ use std::sync::Arc;
 /// Most repetitions in one world.
 const MAX_BATCH: u32 = 128;
 
-/// Fewest robots in a world for its per-robot systems to run in parallel: below this, the
-/// parallelism across worlds (repetitions) is the cheaper one.
+/// Fewest robots in a world for its per-robot systems to run in parallel (below this, the
+/// parallelism across worlds is the cheaper one) and to prefetch (below this, about 10 MB of
+/// robot state, it fits in cache; the threshold is shared, not tuned for prefetching).
 pub const PARALLEL_ROBOTS: u64 = 4096;
 
 /// Sizes the compute task pool that large worlds spread their robots over (`threads`, 0 for

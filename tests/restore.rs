@@ -128,6 +128,17 @@ fn states_that_are_not_a_world_are_refused() {
         Some(RestoreError::NoCondition(5))
     );
 
+    // An object that affords another need than the scenario's object of its index.
+    let mut edited = state.clone();
+    edited.objects[1].affords.0 = (edited.objects[1].affords.0 + 1) % 3;
+    assert_eq!(
+        restore(setup.clone(), 0, &edited).err(),
+        Some(RestoreError::ObjectMisfit {
+            object: edited.objects[1].entity,
+            index: edited.objects[1].id.index,
+        })
+    );
+
     // A table naming an object the state lacks.
     let mut lost = state.clone();
     let first = lost.objects.remove(0).entity;

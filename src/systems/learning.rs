@@ -109,7 +109,7 @@ pub fn hear_labels(
             &setup.dictionary,
             setup.caregiver.phrases.label(gesture, object),
         );
-        let learner = &mut verbs.0;
+        let learner = &mut verbs.bypass_change_detection().0;
         let at = learner.hear(&words, gesture, object, trajectory);
         if learner.due(model.training) {
             let which = match model.training {

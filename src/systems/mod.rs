@@ -28,8 +28,10 @@
 //! # Change ticks
 //!
 //! No system reads bevy's change ticks (there is no `Changed` or `Added` filter), so the
-//! per-robot and per-caregiver systems write through `bypass_change_detection`: marking every
-//! write would cost two stores and a branch each, several times per robot and step.
+//! systems that write for every robot, caregiver or object at every step do so through
+//! `bypass_change_detection`: marking every write would cost two stores and a branch each,
+//! several times per robot and step. The rare writes (objects moved or put back, the rapier
+//! scenes, the test phase) keep bevy's marking, which changes nothing either way.
 
 // ECS queries name their components in one tuple; splitting them into aliases hides them.
 #![allow(clippy::type_complexity)]

@@ -34,6 +34,7 @@ pub fn claim_objects(
     }
     let until = clock.0 + rules.setup.population.in_use_steps;
     for mut in_use in &mut objects {
+        let in_use = in_use.bypass_change_detection();
         if let Some((_, winner)) = in_use.claim.take() {
             in_use.by = Some(winner);
             in_use.until = until;

@@ -139,7 +139,8 @@ pub struct Reach {
     pub judged: u64,
     /// Bit i set: object i is within the arm's reach at its place.
     pub reachable: u64,
-    /// Bit i set: object i is away from its home.
+    /// Bit i set: object i is away from its home. Clear exactly where the object's
+    /// [`Whereabouts`] is its home (`Place::Known(i)`): every write of one writes the other.
     pub away: u64,
 }
 

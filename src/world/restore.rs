@@ -48,6 +48,15 @@ pub enum RestoreError {
         /// What does not fit.
         what: String,
     },
+    /// An object is not one of the scenario's: its index, or the need it affords, differs
+    /// (what an object affords is read from the scenario, not from the state).
+    #[error("object {object} is not the scenario's object {index}")]
+    ObjectMisfit {
+        /// The object's entity.
+        object: Entity,
+        /// Its index on its table, as the state has it.
+        index: u8,
+    },
 }
 
 /// One entity of the state, by kind and position in its list.
@@ -182,6 +191,18 @@ fn check_fit(setup: &Setup, state: &WorldState) -> Result<(), RestoreError> {
     needs_of
         .values_mut()
         .for_each(|needs| needs.sort_unstable());
+    for o in &state.objects {
+        let index = o.id.index;
+        let fits = setup.objects.get(usize::from(index)).is_some_and(|s| {
+            s.affords == o.affords.0 && s.name == o.name.0 && o.features.0 == setup.sight.of(index)
+        });
+        if !fits {
+            return Err(RestoreError::ObjectMisfit {
+                object: o.entity,
+                index,
+            });
+        }
+    }
     for r in &state.robots {
         let misfit = |what: String| {
             Err(RestoreError::Misfit {
