@@ -285,11 +285,11 @@ pub struct History(pub Vec<Step>);
 #[derive(Component, Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct ObjectName(pub WordId);
 
-/// An object's visual features, as the scenario gives them; systems read the same values from
-/// the scenario's [`Sight`](crate::scenario::Sight), shared by every robot, rather than from
-/// each object.
+/// An object's visual features, as the scenario gives them (the paper's six held inline, no
+/// allocation per object); systems read the same values from the scenario's
+/// [`Sight`](crate::scenario::Sight), shared by every robot, rather than from each object.
 #[derive(Component, Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Features(pub Vec<f32>);
+pub struct Features(pub SmallVec<[f32; 6]>);
 
 /// The need an object satisfies.
 #[derive(Component, Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]

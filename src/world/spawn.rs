@@ -75,7 +75,7 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                     index: i as u8,
                 },
                 ObjectName(o.name),
-                Features(setup.sight.of(i as u8).to_vec()),
+                Features(setup.sight.of(i as u8).into()),
                 Affords(o.affords),
                 Whereabouts(Place::Known(i as u8)),
                 InUse::default(),
