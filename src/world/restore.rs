@@ -194,7 +194,9 @@ fn check_fit(setup: &Setup, state: &WorldState) -> Result<(), RestoreError> {
     for o in &state.objects {
         let index = o.id.index;
         let fits = setup.objects.get(usize::from(index)).is_some_and(|s| {
-            s.affords == o.affords.0 && s.name == o.name.0 && o.features.0[..] == *setup.sight.of(index)
+            s.affords == o.affords.0
+                && s.name == o.name.0
+                && o.features.0[..] == *setup.sight.of(index)
         });
         if !fits {
             return Err(RestoreError::ObjectMisfit {
