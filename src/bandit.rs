@@ -37,10 +37,7 @@ pub fn argmax_random_tie<R: Rng + ?Sized>(values: &[f32], rng: &mut R) -> Option
 
 /// [`argmax_random_tie`] for rows longer than a mask holds: the same result and draws.
 fn argmax_long<R: Rng + ?Sized>(values: &[f32], rng: &mut R) -> Option<usize> {
-    let top = values
-        .iter()
-        .copied()
-        .reduce(|m, v| if v > m { v } else { m })?;
+    let top = values.iter().copied().reduce(larger)?;
     let ties = values.iter().filter(|&&v| v == top).count() as u32;
     let pick = if ties > 1 {
         rng.random_range(0..ties)
@@ -51,6 +48,13 @@ fn argmax_long<R: Rng + ?Sized>(values: &[f32], rng: &mut R) -> Option<usize> {
         .filter(|&(_, &v)| v == top)
         .nth(pick as usize)
         .map(|(i, _)| i)
+}
+
+/// The larger of `m` and `v` by `>`: `m` when they compare equal (as the scans keep the first
+/// of equal values).
+#[inline]
+fn larger(m: f32, v: f32) -> f32 {
+    if v > m { v } else { m }
 }
 
 /// The maxima of 1 to 64 finite values, as bits (bit i: `values[i]` is a largest value).
@@ -79,9 +83,7 @@ fn maxima(values: &[f32]) -> u64 {
     }
     let top = _mm_max_ps(top, _mm_movehl_ps(top, top));
     let top = _mm_max_ss(top, _mm_shuffle_ps::<1>(top, top));
-    let top = rest
-        .iter()
-        .fold(_mm_cvtss_f32(top), |m, &v| if v > m { v } else { m });
+    let top = rest.iter().fold(_mm_cvtss_f32(top), |m, &v| larger(m, v));
     let mut maxima = 0u64;
     for (j, c) in chunks.iter().enumerate() {
         let bits = _mm_movemask_ps(_mm_cmpeq_ps(load(c), _mm_set1_ps(top)));
@@ -97,10 +99,7 @@ fn maxima(values: &[f32]) -> u64 {
 /// and the reference of [`maxima`]'s property test.
 #[cfg(any(test, not(all(target_arch = "x86_64", target_feature = "sse"))))]
 fn maxima_plain(values: &[f32]) -> u64 {
-    let top = values
-        .iter()
-        .copied()
-        .fold(values[0], |m, v| if v > m { v } else { m });
+    let top = values.iter().copied().fold(values[0], larger);
     (values.iter().enumerate()).fold(0, |bits, (i, &v)| bits | u64::from(v == top) << i)
 }
 
