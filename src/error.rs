@@ -71,6 +71,10 @@ pub enum Error {
         /// The underlying failure.
         source: rayon::ThreadPoolBuildError,
     },
+    /// A checkpoint cannot be written or read (exit code 1 where the machine failed, 2 for a
+    /// missing, damaged or mismatched checkpoint).
+    #[error("{0}")]
+    Checkpoint(#[from] crate::checkpoint::CheckpointError),
     /// Writing the results failed (exit code 1).
     #[error("cannot write {path}: {source}")]
     Output {
@@ -86,7 +90,8 @@ impl Error {
     pub fn exit_code(&self) -> u8 {
         match self {
             Error::Input(_) | Error::Usage(_) | Error::OutputFolder { .. } => 2,
-            Error::Output { .. } | Error::ThreadPool { .. } => 1,
+            Error::Checkpoint(e) if !e.is_internal() => 2,
+            Error::Output { .. } | Error::ThreadPool { .. } | Error::Checkpoint(_) => 1,
         }
     }
 }

@@ -27,6 +27,7 @@
 //! - [`systems`]: the schedule of one iteration (Algorithm 1), and the systems of each stage.
 //! - [`world`]: components, the robot bundle, spawning, world snapshots and restoring them.
 //! - [`experiment`]: repetitions in parallel, deterministic whatever the thread count.
+//! - [`checkpoint`]: the whole experiment's state in a file, to resume or fork a run.
 //! - [`report`]: `summary.json`, `curves.csv`, figures and the human summary.
 //! - [`rng`]: per-agent random streams.
 //! - [`allocator`]: the programs' memory allocator (mimalloc).
@@ -38,6 +39,7 @@
 pub mod allocator;
 pub mod bandit;
 pub mod caregiver;
+pub mod checkpoint;
 pub mod cli;
 pub mod error;
 pub mod experiment;

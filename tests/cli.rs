@@ -293,18 +293,31 @@ fn an_output_folder_that_is_a_file() {
 }
 
 #[test]
-fn a_stale_summary_is_removed_before_the_run() {
+fn an_earlier_runs_folder_is_written_over_only_with_force() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("summary.json"), "{\"stale\": true}").unwrap();
-    let out = motorlex(&[
+    let args = [
         "run",
         "scenarios/paper_control.ron",
         "--reps",
         "2",
         "--out",
         dir.path().to_str().unwrap(),
-    ]);
-    assert_eq!(out.status.code(), Some(0));
+    ];
+    let refused = motorlex(&args);
+    let stderr = text(&refused.stderr);
+    assert_eq!(refused.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("holds an earlier run (summary.json)") && stderr.contains("--force"),
+        "{stderr}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("summary.json")).unwrap(),
+        "{\"stale\": true}",
+        "a refused run leaves the folder as it was"
+    );
+    let forced = motorlex(&[&args[..], &["--force"]].concat());
+    assert_eq!(forced.status.code(), Some(0), "{}", text(&forced.stderr));
     let summary = std::fs::read_to_string(dir.path().join("summary.json")).unwrap();
     assert!(summary.contains("\"schema\": 1") && !summary.contains("stale"));
 }
@@ -443,7 +456,8 @@ fn run_writes_its_files_and_is_identical_across_thread_counts() {
 /// Mean reward over the last 100 iterations of the words-and-actions condition, from a
 /// `paper_motor` run with `extra` flags and `scenario` (default: the bundled file).
 fn late_reward(dir: &Path, scenario: &Path, extra: &[&str]) -> f64 {
-    let out = dir.join(format!("o{}", extra.join("_")));
+    let stem = scenario.file_stem().unwrap().to_str().unwrap();
+    let out = dir.join(format!("{stem}{}", extra.join("_")));
     let mut args = vec![
         "run",
         scenario.to_str().unwrap(),

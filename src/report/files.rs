@@ -11,7 +11,7 @@ use serde::Serialize;
 use std::fmt::Write as _;
 use std::fs;
 use std::fs::File;
-use std::io::{BufWriter, Write as _};
+use std::io::{BufWriter, Seek as _, Write as _};
 use std::path::Path;
 use std::path::PathBuf;
 use std::sync::Mutex;
@@ -48,6 +48,51 @@ impl RunLog {
             path,
             file: Mutex::new((BufWriter::new(file), None)),
         })
+    }
+
+    /// Opens `runs.jsonl` in `dir` to go on after its first `bytes` bytes, cutting off what
+    /// was written after them (by a run stopped after its last checkpoint).
+    pub fn resume(dir: &Path, bytes: u64) -> Result<Self, Error> {
+        let path = dir.join("runs.jsonl");
+        let file = fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(bytes == 0)
+            .truncate(false)
+            .open(&path)
+            .map_err(output_error(&path))?;
+        let len = file.metadata().map_err(output_error(&path))?.len();
+        if len < bytes {
+            return Err(Error::Usage(format!(
+                "{}: {len} bytes, but the checkpoint was taken after {bytes}: the run folder was changed",
+                path.display()
+            )));
+        }
+        file.set_len(bytes).map_err(output_error(&path))?;
+        let mut file = BufWriter::new(file);
+        file.seek(std::io::SeekFrom::End(0))
+            .map_err(output_error(&path))?;
+        Ok(Self {
+            path,
+            file: Mutex::new((file, None)),
+        })
+    }
+
+    /// Flushes the log and syncs it to disk; returns its length in bytes, or the first write
+    /// that failed.
+    pub fn sync(&self) -> Result<u64, Error> {
+        let mut guard = self
+            .file
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        let (file, failed) = &mut *guard;
+        if let Some(e) = failed.take() {
+            return Err(output_error(&self.path)(e));
+        }
+        file.flush()
+            .and_then(|()| file.get_ref().sync_data())
+            .and_then(|()| file.stream_position())
+            .map_err(output_error(&self.path))
     }
 
     /// Appends a finished world of point `point`, condition `condition`: each robot's words,

@@ -13,8 +13,8 @@ pub use files::{RunLog, prepare_output, write_outputs};
 pub use population::{Moments, PhaseSpread, PopulationSummary, Quantiles, RobotRow};
 pub use progress::{Progress, Unit};
 pub use summary::{
-    ConditionSummary, Curves, Dist, OrderedMap, Parameters, PhaseSummary, PointSummary, Report,
-    Summary, TestSummary, summarize, summarize_points,
+    ConditionSummary, Curves, Dist, ForkedFrom, OrderedMap, Parameters, PhaseSummary, PointSummary,
+    Report, Summary, TestSummary, summarize, summarize_points,
 };
 pub use text::{duration, human_summary, rate, timing_line};
 pub use verbs::{CommandSummary, Spread, VerbModelSummary, command_text, verb_summary};

@@ -120,6 +120,7 @@ mod tests {
             conditions: Vec::new(),
             tests: Vec::new(),
             points: Vec::new(),
+            forked_from: None,
         };
         let curves = Curves {
             names: vec!["c".into()],

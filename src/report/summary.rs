@@ -167,6 +167,20 @@ pub struct Summary {
     /// absent without one.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub points: Vec<PointSummary>,
+    /// Where the run was forked from; absent for a run from the start.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub forked_from: Option<ForkedFrom>,
+}
+
+/// The run and checkpoint a forked run went on from, and what it changed.
+#[derive(Clone, Debug, PartialEq, DeriveSerialize)]
+pub struct ForkedFrom {
+    /// The run folder forked.
+    pub run: String,
+    /// The step of its checkpoint.
+    pub step: u64,
+    /// The fields changed, as `FIELD=VALUE`.
+    pub changes: Vec<String>,
 }
 
 /// The results of one point of a sweep.
@@ -377,6 +391,7 @@ pub fn summarize(setup: &Setup, reps: u32, results: &[WorldResults]) -> Report {
         conditions,
         tests,
         points: Vec::new(),
+        forked_from: None,
     };
     Report {
         summary,
@@ -410,6 +425,7 @@ pub fn summarize_points(
             conditions: Vec::new(),
             tests: Vec::new(),
             points: Vec::new(),
+            forked_from: None,
         },
         curves: empty(),
         robots: Vec::new(),

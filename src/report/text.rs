@@ -65,6 +65,17 @@ pub fn human_summary(summary: &Summary) -> String {
         "{} — seed {}, {} reps",
         summary.scenario, summary.seed, summary.reps
     );
+    if let Some(fork) = &summary.forked_from {
+        let changes = match fork.changes.as_slice() {
+            [] => "nothing changed".to_owned(),
+            changes => changes.join(", "),
+        };
+        let _ = writeln!(
+            out,
+            "forked from {} at step {}: {changes}",
+            fork.run, fork.step
+        );
+    }
     let mut blocks: Vec<(String, &[ConditionSummary], &[TestSummary])> =
         vec![(String::new(), &summary.conditions, &summary.tests)];
     for point in &summary.points {

@@ -15,8 +15,8 @@ mod setup;
 pub mod sweep;
 
 pub use schema::{
-    Axis, AxisValue, Caregiver, Condition, MemoryScope, Object, Pairing, Population, Presence,
-    Robot, Scenario, TableScope, TestPhase, VerbModel,
+    Axis, AxisValue, Caregiver, CheckpointPolicy, Condition, MemoryScope, Object, Pairing,
+    Population, Presence, Robot, Scenario, TableScope, TestPhase, VerbModel,
 };
 pub use setup::{CaregiverParams, ConditionSetup, ObjectSetup, PlaceSetup, Setup, Sight};
 
@@ -32,7 +32,8 @@ pub struct Point {
     pub setup: Setup,
 }
 
-fn read(path: &Path) -> Result<String, Diagnostics> {
+/// The text of scenario file `path`; a file that cannot be read is located at its start.
+pub fn read(path: &Path) -> Result<String, Diagnostics> {
     std::fs::read_to_string(path).map_err(|e| {
         Diagnostics(vec![Located {
             path: path.to_owned(),
@@ -61,11 +62,17 @@ pub fn parse(path: &Path, src: &str) -> Result<Setup, Diagnostics> {
 
 /// Reads a scenario file and validates every point of its sweep (one point without a sweep).
 pub fn load_plan(path: &Path) -> Result<Vec<Point>, Diagnostics> {
-    let src = read(path)?;
-    plan_of(path, &src, &syntax(path, &src)?)
+    plan(path, &read(path)?)
 }
 
-fn syntax(path: &Path, src: &str) -> Result<Scenario, Diagnostics> {
+/// Parses scenario text and validates every point of its sweep; `path` is where the file is
+/// (a body's path in it is relative to it) and what messages name.
+pub fn plan(path: &Path, src: &str) -> Result<Vec<Point>, Diagnostics> {
+    plan_of(path, src, &syntax(path, src)?)
+}
+
+/// Parses scenario text into the schema, unvalidated; `path` is what messages name.
+pub fn syntax(path: &Path, src: &str) -> Result<Scenario, Diagnostics> {
     ron::from_str(src).map_err(|e| {
         Diagnostics(vec![Located {
             path: path.to_owned(),

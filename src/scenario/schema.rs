@@ -54,6 +54,23 @@ pub struct Scenario {
     /// `verb_model`.
     #[serde(default)]
     pub test_phase: Option<TestPhase>,
+    /// Checkpoints of the run (`run --checkpoint-*` flags override it); absent, none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub checkpoint: Option<CheckpointPolicy>,
+}
+
+/// How often a run writes its whole state, and how.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CheckpointPolicy {
+    /// Steps between checkpoints (>= 1).
+    pub every: u64,
+    /// `last` (default) or `all`.
+    #[serde(default)]
+    pub keep: crate::checkpoint::Keep,
+    /// `bin` (default) or `ron`.
+    #[serde(default)]
+    pub format: crate::checkpoint::Format,
 }
 
 /// The verb model's sizes and training.

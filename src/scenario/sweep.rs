@@ -149,6 +149,21 @@ fn apply(s: &mut Scenario, field: &str, value: &AxisValue) {
     }
 }
 
+/// Sets sweepable field `field` of `s` to `value`, as a sweep would; an error says why not.
+pub fn set(s: &mut Scenario, field: &str, value: &AxisValue) -> Result<(), String> {
+    let Some(&(_, kind)) = FIELDS.iter().find(|(name, _)| *name == field) else {
+        return Err(format!("\"{field}\" is not a field that can be set"));
+    };
+    if !kind.takes(value) {
+        return Err(format!("{field} takes {}, not {value}", kind.describe()));
+    }
+    if field.starts_with("verb_model.") && s.verb_model.is_none() {
+        return Err(format!("the scenario has no verb_model to set {field} of"));
+    }
+    apply(s, field, value);
+    Ok(())
+}
+
 /// Every point of the grid of `axes` (the first axis varies slowest): its parameter values
 /// and the scenario with them applied. No axis: one point, the scenario itself.
 pub(super) fn expand(s: &Scenario, axes: &[Axis]) -> Result<Vec<GridPoint>, Problems> {

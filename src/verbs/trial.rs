@@ -4,10 +4,10 @@
 use super::{Demonstration, Phrase};
 use crate::lexicon::{Gesture, WordId};
 use crate::projection::{Pca, silhouette};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// What a command tests.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum CommandKind {
     /// A verb and a noun heard together in a label (Fig. 6).
     Trained,
@@ -20,7 +20,7 @@ pub enum CommandKind {
 }
 
 /// One command of the test phase.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Command {
     /// What it tests.
     pub kind: CommandKind,
@@ -88,7 +88,7 @@ pub fn commands(
 }
 
 /// A command and what the robot made of it.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Trial {
     /// The command.
     pub command: Command,
@@ -187,7 +187,7 @@ pub fn word_map(trials: &[Trial], joints: usize) -> Option<WordMap> {
 }
 
 /// What a robot's test phase shows, each `None` where it had nothing to measure.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Measures {
     /// Mean over trained commands of the mean per-step end-effector distance (metres).
     pub trained_error_m: Option<f64>,

@@ -58,11 +58,11 @@ pub struct RobotState {
     pub waits: Waits,
     /// The verb model, its Adam state and demonstrations, where the scenario has one.
     #[bundle(ignore)]
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default)]
     pub verbs: Option<Verbs>,
     /// The robot's rapier scene and its plans to moved objects, in dynamic physics.
     #[bundle(ignore)]
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default)]
     pub workspace: Option<Workspace>,
 }
 

@@ -27,7 +27,8 @@ use std::sync::Arc;
 pub fn reserve_histories(world: &mut World) {
     let iterations = world.resource::<Rules>().setup.iterations as usize;
     for mut history in world.query::<&mut History>().iter_mut(world) {
-        history.0.reserve_exact(iterations);
+        let len = history.0.len();
+        history.0.reserve_exact(iterations.saturating_sub(len));
     }
 }
 

@@ -1,10 +1,11 @@
-//! The run's size: its name, repetitions, iterations and averaging window.
+//! The run's size: its name, repetitions, iterations and averaging window, and how often it
+//! is checkpointed.
 
 use super::{Problems, check};
 use crate::scenario::Scenario;
 use crate::scenario::locate::PathStep::Field;
 
-/// Checks `name`, `reps`, `iterations` and `window`.
+/// Checks `name`, `reps`, `iterations`, `window` and `checkpoint`.
 pub(super) fn validate(s: &Scenario, p: &mut Problems) {
     check(p, !s.name.trim().is_empty(), vec![Field("name")], || {
         "the scenario needs a name".into()
@@ -35,4 +36,12 @@ pub(super) fn validate(s: &Scenario, p: &mut Problems) {
             )
         },
     );
+    if let Some(policy) = &s.checkpoint {
+        check(
+            p,
+            policy.every >= 1,
+            vec![Field("checkpoint"), Field("every")],
+            || "checkpoint.every must be at least 1 step".into(),
+        );
+    }
 }

@@ -9,23 +9,26 @@ use crate::bandit::Context;
 use crate::lexicon::WordKind;
 use crate::robot::Arm;
 use crate::scenario::Setup;
-use crate::systems;
 use crate::verbs::{Measures, Trial, measure};
 use crate::world::{
-    self, Attention, CaregiverId, Clock, History, Lexicon, Memory, Repertoire, RobotId, Step,
-    Threading, Trials, Turns, Verbs, Waits,
+    Attention, CaregiverId, Clock, History, Lexicon, Memory, Repertoire, RobotId, Step, Trials,
+    Verbs, Waits,
 };
 use bevy_ecs::prelude::*;
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 use std::sync::Arc;
+
+mod batch;
+mod stretches;
+
+pub use batch::{Batch, PARALLEL_ROBOTS};
+pub use stretches::{
+    ExperimentState, JobState, Progress, StretchError, Stretches, run_in_stretches,
+};
 
 /// Most repetitions in one world.
 const MAX_BATCH: u32 = 128;
-
-/// Fewest robots in a world for its per-robot systems to run in parallel (below this, the
-/// parallelism across worlds is the cheaper one) and to prefetch (below this, about 10 MB of
-/// robot state, it fits in cache; the threshold is shared, not tuned for prefetching).
-pub const PARALLEL_ROBOTS: u64 = 4096;
 
 /// Sizes the compute task pool that large worlds spread their robots over (`threads`, 0 for
 /// all cores). The pool lives for the process: a later call keeps the first size, which
@@ -43,7 +46,7 @@ fn init_task_pool(threads: usize) {
 }
 
 /// A robot's Q-table as it ended: its arms and one row per context.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct QTableDump {
     /// The arms, one per column.
     pub arms: Vec<Arm>,
@@ -52,7 +55,7 @@ pub struct QTableDump {
 }
 
 /// What one robot of one repetition leaves behind.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RobotResult {
     /// Its identity.
     pub id: RobotId,
@@ -73,7 +76,7 @@ pub struct RobotResult {
 }
 
 /// What a robot's verb model heard and how its test phase went.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct VerbResult {
     /// Labels heard, repeats included.
     pub labels: u32,
@@ -86,7 +89,7 @@ pub struct VerbResult {
 }
 
 /// What one caregiver of one repetition did.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CaregiverResult {
     /// Its identity.
     pub id: CaregiverId,
@@ -103,7 +106,7 @@ pub struct CaregiverResult {
 }
 
 /// What a world of repetitions leaves behind.
-#[derive(Clone, Debug, PartialEq, Default)]
+#[derive(Clone, Debug, PartialEq, Default, Serialize, Deserialize)]
 pub struct WorldResults {
     /// Every robot, in (rep, index) order.
     pub robots: Vec<RobotResult>,
@@ -118,48 +121,17 @@ impl WorldResults {
     }
 }
 
-/// Runs repetitions `reps` of condition `condition` in one world.
+/// Runs repetitions `reps` of condition `condition` in one world, from the first step to the
+/// end of the test phase.
 pub fn run_batch(
     setup: &Arc<Setup>,
     condition: usize,
     reps: std::ops::Range<u32>,
     tick: &(dyn Fn(u64) + Sync),
 ) -> WorldResults {
-    let mut world = world::new_world(setup.clone(), condition);
-    let mut robots = 0u64;
-    for rep in reps {
-        robots += world::spawn_rep(&mut world, rep).len() as u64;
-    }
-    world::reserve_histories(&mut world);
-    let threads = bevy_tasks::ComputeTaskPool::try_get().map_or(1, |pool| pool.thread_num());
-    *world.resource_mut::<Threading>() = Threading {
-        parallel: robots >= PARALLEL_ROBOTS && threads > 1,
-        prefetch: robots >= PARALLEL_ROBOTS,
-    };
-    let mut schedule = systems::schedule();
-    let iterations = u64::from(setup.iterations);
-    if setup.population.capacity == 0 {
-        // Nobody waits: every step is one iteration of every robot.
-        for _ in 0..iterations {
-            schedule.run(&mut world);
-            tick(robots);
-        }
-    } else {
-        // Steps go on until every robot has had all its iterations; each step a present
-        // caregiver answers at least one robot, so this ends.
-        let mut turns = world.query::<&Turns>();
-        let mut done = 0;
-        while done < robots * iterations {
-            schedule.run(&mut world);
-            let now: u64 = turns.iter(&world).map(|t| u64::from(t.0)).sum();
-            tick(now - done);
-            done = now;
-        }
-    }
-    if setup.verb_model.is_some() {
-        systems::test_schedule().run(&mut world);
-    }
-    collect(setup, &mut world)
+    let mut batch = Batch::new(setup.clone(), condition, reps);
+    batch.advance(u64::MAX, tick);
+    batch.finish()
 }
 
 /// The results of every robot and caregiver in `world`, each in (rep, index) order; the
@@ -299,24 +271,8 @@ pub fn run_points(
     tick: &(dyn Fn(u64) + Sync),
     finished: &(dyn Fn(Finished) + Sync),
 ) -> Result<Vec<Vec<WorldResults>>, rayon::ThreadPoolBuildError> {
-    init_task_pool(threads);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()?;
-    let workers = pool.current_num_threads() as u32;
-    let jobs: Vec<(usize, usize, std::ops::Range<u32>)> = setups
-        .iter()
-        .enumerate()
-        .flat_map(|(p, setup)| {
-            let reps = setup.reps;
-            let batch = reps.div_ceil(workers * 2).clamp(1, MAX_BATCH);
-            (0..setup.conditions.len()).flat_map(move |c| {
-                (0..reps)
-                    .step_by(batch as usize)
-                    .map(move |start| (p, c, start..(start + batch).min(reps)))
-            })
-        })
-        .collect();
+    let pool = pool(threads)?;
+    let jobs = jobs(setups, pool.current_num_threads() as u32);
     let batches: Vec<(usize, usize, WorldResults)> = pool.install(|| {
         jobs.into_par_iter()
             .map(|(point, condition, reps)| {
@@ -331,6 +287,40 @@ pub fn run_points(
             })
             .collect()
     });
+    Ok(gather(setups, batches))
+}
+
+/// The pool of `threads` worker threads (0: all cores), with the compute task pool that large
+/// worlds use.
+fn pool(threads: usize) -> Result<rayon::ThreadPool, rayon::ThreadPoolBuildError> {
+    init_task_pool(threads);
+    rayon::ThreadPoolBuilder::new().num_threads(threads).build()
+}
+
+/// The worlds of a run on `workers` threads: (point, condition, repetitions) each, every
+/// condition's repetitions cut into batches so that every worker has about two worlds.
+fn jobs(setups: &[Arc<Setup>], workers: u32) -> Vec<(usize, usize, std::ops::Range<u32>)> {
+    setups
+        .iter()
+        .enumerate()
+        .flat_map(|(p, setup)| {
+            let reps = setup.reps;
+            let batch = reps.div_ceil(workers * 2).clamp(1, MAX_BATCH);
+            (0..setup.conditions.len()).flat_map(move |c| {
+                (0..reps)
+                    .step_by(batch as usize)
+                    .map(move |start| (p, c, start..(start + batch).min(reps)))
+            })
+        })
+        .collect()
+}
+
+/// Results per point, then per condition, from each world's in the order the worlds were
+/// dealt out.
+fn gather(
+    setups: &[Arc<Setup>],
+    batches: impl IntoIterator<Item = (usize, usize, WorldResults)>,
+) -> Vec<Vec<WorldResults>> {
     let mut results: Vec<Vec<WorldResults>> = setups
         .iter()
         .map(|s| vec![WorldResults::default(); s.conditions.len()])
@@ -338,5 +328,5 @@ pub fn run_points(
     for (point, condition, batch) in batches {
         results[point][condition].extend(batch);
     }
-    Ok(results)
+    results
 }

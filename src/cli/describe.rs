@@ -1,0 +1,110 @@
+//! What `check` and `robot` print: a scenario's plan and a body's chains.
+
+use crate::kinematics::Body;
+use crate::scenario::Setup;
+
+/// The chains of `body`: each with its movable joints (axis, limits); for arm tips (leaf links
+/// named `*tip*`) the zero-pose position and the reach, the distance from the chain's first
+/// movable joint (the shoulder) to the tip with every joint at zero.
+pub(super) fn describe_body(body: &Body) -> String {
+    let mut out = format!(
+        "{}: {} links, {} joints\n",
+        body.name,
+        body.links.len(),
+        body.joints.len()
+    );
+    for chain in body.chains() {
+        let moving: Vec<usize> = chain
+            .joints
+            .iter()
+            .copied()
+            .filter(|&j| body.joints[j].kind.moves())
+            .collect();
+        out += &format!(
+            "chain to {} ({} movable joints)\n",
+            body.links[chain.tip],
+            moving.len()
+        );
+        for &j in &moving {
+            let joint = &body.joints[j];
+            let a = joint.axis;
+            out += &format!(
+                "  {:24} {:?} axis ({:.3}, {:.3}, {:.3}) limits {:.3} .. {:.3}\n",
+                joint.name, joint.kind, a.x, a.y, a.z, joint.lower, joint.upper
+            );
+        }
+        if body.links[chain.tip].contains("tip") {
+            let tip = body.forward(&chain, &[]).translation;
+            out += &format!(
+                "  tip at zero pose: ({:.4}, {:.4}, {:.4}) m\n",
+                tip.x, tip.y, tip.z
+            );
+            if let Some((shoulder, reach)) = body.reach(&chain) {
+                out += &format!(
+                    "  reach from {}: {reach:.4} m\n",
+                    body.joints[shoulder].name
+                );
+            }
+        }
+    }
+    out
+}
+
+/// Robot-iterations of a whole run of `setup`.
+pub(super) fn robot_iterations(setup: &Setup) -> u64 {
+    u64::from(setup.reps)
+        * u64::from(setup.iterations)
+        * u64::from(setup.population.robots)
+        * setup.conditions.len() as u64
+}
+
+pub(super) fn describe(setup: &Setup) -> String {
+    let mut out = format!("{}: {}\n", setup.name, setup.description.trim());
+    out += &format!(
+        "  {} reps x {} iterations, seed {}, window {}\n  {} robot(s) and {} caregiver(s) per rep; needs: {}; {}; objects: {}\n",
+        setup.reps,
+        setup.iterations,
+        setup.seed,
+        setup.window,
+        setup.population.robots,
+        setup.population.caregivers,
+        setup.needs.join(", "),
+        match setup.robot.babbles as usize {
+            0 => format!("{} proto-words", setup.proto_words.len()),
+            n => format!(
+                "each robot born with {n} of {} proto-words",
+                setup.proto_words.len()
+            ),
+        },
+        setup
+            .objects
+            .iter()
+            .zip(&setup.places)
+            .map(|(o, place)| {
+                let name = setup.dictionary.text(o.name);
+                if place.reachable {
+                    name.to_owned()
+                } else {
+                    format!("{name} (out of reach)")
+                }
+            })
+            .collect::<Vec<_>>()
+            .join(", "),
+    );
+    for c in &setup.conditions {
+        let gestures: Vec<&str> = c.gestures.iter().map(|g| g.verb()).collect();
+        let phases: Vec<String> = c
+            .presence
+            .phases(setup.iterations)
+            .iter()
+            .map(|(a, b)| format!("{a}..{b}"))
+            .collect();
+        out += &format!(
+            "  condition {}: gestures [{}], phases {}\n",
+            c.name,
+            gestures.join(", "),
+            phases.join(", ")
+        );
+    }
+    out
+}

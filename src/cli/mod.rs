@@ -1,0 +1,283 @@
+//! The `motorlex` command line: its commands, flags and exit codes, as the README's "The two
+//! commands" section describes them and `motorlex --help` lists them.
+
+mod describe;
+mod fork;
+mod run;
+mod snapshot;
+
+use crate::checkpoint::{self, Format, Keep, RunSpec};
+use crate::error::Error;
+use crate::kinematics::Body;
+use crate::physics::Physics;
+use crate::scenario::{self, bodies};
+use clap::{Parser, Subcommand};
+use describe::{describe, describe_body, robot_iterations};
+use std::path::PathBuf;
+
+/// Simulates robots that learn nouns and verbs from a caregiver.
+#[derive(Debug, Parser)]
+#[command(name = "motorlex", version, about)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub task: Task,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Task {
+    /// Run every condition of a scenario and write the results.
+    Run {
+        /// The scenario file (RON).
+        scenario: PathBuf,
+        /// Repetitions per condition (default: the file's own value).
+        #[arg(long)]
+        reps: Option<u32>,
+        /// Master seed (default: the file's own value).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Output folder (default: runs/NAME, with the scenario's name).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads (default: all cores); results do not depend on it.
+        #[arg(long)]
+        threads: Option<usize>,
+        /// How gestures move things, overriding the file's `robot.physics`: kinematic or
+        /// dynamic.
+        #[arg(long)]
+        physics: Option<Physics>,
+        /// Write the whole experiment's state into OUT/checkpoint/ every N steps (default:
+        /// the file's `checkpoint`, if it has one).
+        #[arg(long, value_name = "N")]
+        checkpoint_every: Option<u64>,
+        /// Which checkpoints to keep: the last, or all (to fork at any of them).
+        #[arg(long, value_enum)]
+        checkpoint_keep: Option<Keep>,
+        /// How checkpoints are written: bin (compact) or ron (to read by eye).
+        #[arg(long, value_enum)]
+        checkpoint_format: Option<Format>,
+        /// Write over the files of an earlier run in the output folder.
+        #[arg(long)]
+        force: bool,
+    },
+    /// Go on with a run from its last complete checkpoint; the outputs are those an
+    /// uninterrupted run would have written.
+    Resume {
+        /// The run's output folder.
+        dir: PathBuf,
+        /// Worker threads (default: all cores); results do not depend on it.
+        #[arg(long)]
+        threads: Option<usize>,
+    },
+    /// Run on from a kept checkpoint of a run, with some scenario fields changed, into a new
+    /// folder.
+    Fork {
+        /// The run's output folder.
+        dir: PathBuf,
+        /// The step of the checkpoint to go on from.
+        #[arg(long)]
+        at: u64,
+        /// A field to change, as FIELD=VALUE (the value in RON): `robot.epsilon=0.1`,
+        /// `iterations=400`, `words_and_actions.presence=[]`; repeat for more.
+        #[arg(long = "set", value_name = "FIELD=VALUE")]
+        set: Vec<String>,
+        /// The new run's output folder.
+        #[arg(long)]
+        out: PathBuf,
+        /// Worker threads (default: all cores); results do not depend on it.
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Write over the files of an earlier run in the new folder.
+        #[arg(long)]
+        force: bool,
+    },
+    /// Print the world state of one repetition after N iterations.
+    Snapshot {
+        /// The scenario file (RON); a sweep's first point is taken.
+        scenario: PathBuf,
+        /// Iterations to run first (0: as spawned).
+        #[arg(long)]
+        at: u32,
+        /// The repetition.
+        #[arg(long, default_value_t = 0)]
+        rep: u32,
+        /// The condition, by name (default: the first).
+        #[arg(long)]
+        condition: Option<String>,
+        /// ron or json.
+        #[arg(long, value_enum, default_value_t)]
+        format: snapshot::Encoding,
+    },
+    /// Parse and validate a scenario; print what it would run.
+    Check {
+        /// The scenario file (RON).
+        scenario: PathBuf,
+    },
+    /// Print the kinematic chains of a robot description (URDF): joints, axes, limits, and
+    /// each arm tip's zero-pose position and reach.
+    Robot {
+        /// The robot description: a URDF file, or `reachy_arm`, the body built into motorlex.
+        urdf: PathBuf,
+    },
+}
+
+/// Writes `text` to standard output; a closed pipe (`motorlex run ... | head`) ends the
+/// output quietly instead of failing.
+fn show(text: &str) {
+    use std::io::Write;
+    let _ = std::io::stdout().lock().write_all(text.as_bytes());
+}
+
+/// `--threads` checked: at least 1 where given.
+fn threads_of(threads: Option<usize>) -> Result<Option<usize>, Error> {
+    match threads {
+        Some(0) => Err(Error::Usage("--threads must be at least 1".into())),
+        t => Ok(t),
+    }
+}
+
+/// Runs a parsed command line; returns the process exit code's error, if any.
+pub fn execute(cli: Cli) -> Result<(), Error> {
+    match cli.task {
+        Task::Robot { urdf } => {
+            let bundled = urdf.to_str().and_then(bodies::bundled);
+            let text = match bundled {
+                Some(text) => text.to_owned(),
+                None => std::fs::read_to_string(&urdf).map_err(|e| {
+                    Error::Usage(format!(
+                        "{}: cannot read the robot description: {e}",
+                        urdf.display()
+                    ))
+                })?,
+            };
+            let body = Body::from_urdf(&text)
+                .map_err(|e| Error::Usage(format!("{}: {e}", urdf.display())))?;
+            show(&describe_body(&body));
+            Ok(())
+        }
+        Task::Check { scenario } => {
+            let points = scenario::load_plan(&scenario)?;
+            if let Some(first) = points.first() {
+                show(&describe(&first.setup));
+            }
+            if points.len() > 1 {
+                show(&format!("  sweep of {} points:\n", points.len()));
+                for point in &points {
+                    let values: Vec<String> = point
+                        .parameters
+                        .iter()
+                        .map(|(f, v)| format!("{f} = {v}"))
+                        .collect();
+                    show(&format!("    {}\n", values.join(", ")));
+                }
+            }
+            let total: u64 = points.iter().map(|p| robot_iterations(&p.setup)).sum();
+            show(&format!("  {total} robot-iterations in all\n"));
+            Ok(())
+        }
+        Task::Run {
+            scenario,
+            reps,
+            seed,
+            out,
+            threads,
+            physics,
+            checkpoint_every,
+            checkpoint_keep,
+            checkpoint_format,
+            force,
+        } => {
+            if reps == Some(0) {
+                return Err(Error::Usage("--reps must be at least 1".into()));
+            }
+            if checkpoint_every == Some(0) {
+                return Err(Error::Usage("--checkpoint-every must be at least 1".into()));
+            }
+            let threads = threads_of(threads)?;
+            let source = scenario::read(&scenario)?;
+            let mut points = scenario::plan(&scenario, &source)?;
+            run::override_points(&mut points, seed, reps, physics);
+            let name = points
+                .first()
+                .map(|p| p.setup.name.clone())
+                .unwrap_or_default();
+            let dir = out.unwrap_or_else(|| PathBuf::from("runs").join(&name));
+            let policy = scenario::syntax(&scenario, &source)?.checkpoint;
+            let every = checkpoint_every.or(policy.map(|p| p.every));
+            let checkpoints = every.map(|every| RunSpec {
+                scenario: scenario.clone(),
+                source,
+                seed,
+                reps,
+                physics,
+                every,
+                keep: checkpoint_keep
+                    .or(policy.map(|p| p.keep))
+                    .unwrap_or_default(),
+                format: (checkpoint_format.or(policy.map(|p| p.format))).unwrap_or_default(),
+                origin: None,
+            });
+            run::claim_folder(&dir, force)?;
+            run::execute(run::Job {
+                points,
+                dir,
+                threads,
+                checkpoints,
+                from: None,
+            })
+        }
+        Task::Resume { dir, threads } => {
+            let threads = threads_of(threads)?;
+            let (path, from, skipped) = checkpoint::latest(&dir.join("checkpoint"))?;
+            for line in skipped {
+                eprintln!("passed over {line}");
+            }
+            let spec = from.header.run.clone();
+            let points = run::points_of(&spec, &path, from.header.scenario_hash)?;
+            eprintln!(
+                "resuming {} from step {} ({})",
+                spec.scenario.display(),
+                from.header.step,
+                path.display()
+            );
+            run::execute(run::Job {
+                points,
+                dir,
+                threads,
+                checkpoints: Some(spec),
+                from: Some(from),
+            })
+        }
+        Task::Fork {
+            dir,
+            at,
+            set,
+            out,
+            threads,
+            force,
+        } => {
+            let threads = threads_of(threads)?;
+            let job = fork::prepare(&dir, at, &set, out, threads)?;
+            run::claim_folder(&job.dir, force)?;
+            fork::copy_log(&dir, &job)?;
+            run::execute(job)
+        }
+        Task::Snapshot {
+            scenario,
+            at,
+            rep,
+            condition,
+            format,
+        } => {
+            show(&snapshot::print(
+                &scenario,
+                at,
+                rep,
+                condition.as_deref(),
+                format,
+            )?);
+            Ok(())
+        }
+    }
+}

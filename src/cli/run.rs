@@ -1,0 +1,235 @@
+//! Making a run, from the start or from a checkpoint: the experiment, its log, its
+//! checkpoints and its outputs.
+
+use super::describe::robot_iterations;
+use super::show;
+use crate::checkpoint::{self, Checkpoint, CheckpointError, FORMAT_VERSION, Header, RunSpec};
+use crate::error::Error;
+use crate::experiment::{self, ExperimentState, Progress as Stage, StretchError, Stretches};
+use crate::physics::Physics;
+use crate::report::{
+    ForkedFrom, Progress, RunLog, Unit, human_summary, prepare_output, summarize_points,
+    timing_line, write_outputs,
+};
+use crate::scenario::{self, AxisValue, Point, Setup};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Instant;
+
+/// A run to make.
+pub(super) struct Job {
+    /// Every point of the scenario, flags applied.
+    pub points: Vec<Point>,
+    /// The output folder.
+    pub dir: PathBuf,
+    /// `--threads`.
+    pub threads: Option<usize>,
+    /// What is asked of the run, where it writes checkpoints.
+    pub checkpoints: Option<RunSpec>,
+    /// The checkpoint it goes on from, if any.
+    pub from: Option<Checkpoint>,
+}
+
+/// Applies the command line's `--seed`, `--reps` and `--physics` to every point.
+pub(super) fn override_points(
+    points: &mut [Point],
+    seed: Option<u64>,
+    reps: Option<u32>,
+    physics: Option<Physics>,
+) {
+    for point in points {
+        if let Some(seed) = seed {
+            point.setup.seed = seed;
+        }
+        if let Some(reps) = reps {
+            point.setup.reps = reps;
+        }
+        if let Some(physics) = physics {
+            point.setup.robot.physics = physics;
+        }
+    }
+}
+
+/// The points of the run `spec` describes, compiled again; refused unless they are what the
+/// checkpoint at `path` (whose header has `hash`) was taken from.
+pub(super) fn points_of(spec: &RunSpec, path: &Path, hash: u64) -> Result<Vec<Point>, Error> {
+    let mut points = scenario::plan(&spec.scenario, &spec.source)?;
+    override_points(&mut points, spec.seed, spec.reps, spec.physics);
+    if checkpoint::scenario_hash(&setups(&points)) != hash {
+        return Err(CheckpointError::OtherScenario {
+            path: path.to_owned(),
+        }
+        .into());
+    }
+    Ok(points)
+}
+
+fn setups(points: &[Point]) -> Vec<Arc<Setup>> {
+    points.iter().map(|p| Arc::new(p.setup.clone())).collect()
+}
+
+/// The files a run writes into its folder.
+const RUN_FILES: [&str; 4] = ["summary.json", "runs.jsonl", "curves.csv", "checkpoint"];
+
+/// Makes `dir` a run's folder: refused if it holds an earlier run's files, unless `force`,
+/// which removes them.
+pub(super) fn claim_folder(dir: &Path, force: bool) -> Result<(), Error> {
+    let earlier: Vec<&str> = RUN_FILES
+        .into_iter()
+        .filter(|f| dir.join(f).exists())
+        .collect();
+    if earlier.is_empty() {
+        return Ok(());
+    }
+    if !force {
+        return Err(Error::Usage(format!(
+            "{}: holds an earlier run ({}); pass --force to write over it, or --out another folder",
+            dir.display(),
+            earlier.join(", ")
+        )));
+    }
+    for file in earlier {
+        let path = dir.join(file);
+        let removed = if path.is_dir() {
+            std::fs::remove_dir_all(&path)
+        } else {
+            std::fs::remove_file(&path)
+        };
+        removed.map_err(|source| Error::OutputFolder { path, source })?;
+    }
+    Ok(())
+}
+
+/// Work done before `from` was taken: robot-iterations and repetitions.
+fn done_in(from: &ExperimentState) -> (u64, u64) {
+    from.jobs
+        .iter()
+        .fold((0, 0), |(its, reps), job| match &job.progress {
+            Stage::Running(world) => {
+                let turns: u64 = world.robots.iter().map(|r| u64::from(r.turns.0)).sum();
+                (its + turns, reps)
+            }
+            Stage::Done(results) => {
+                let steps: u64 = results.robots.iter().map(|r| r.steps.len() as u64).sum();
+                (its + steps, reps + job.reps.len() as u64)
+            }
+        })
+}
+
+/// Runs `job` and writes its outputs.
+pub(super) fn execute(job: Job) -> Result<(), Error> {
+    let Job {
+        points,
+        dir,
+        threads,
+        checkpoints,
+        from,
+    } = job;
+    prepare_output(&dir)?;
+    let log = match &from {
+        None => RunLog::create(&dir)?,
+        Some(from) => RunLog::resume(&dir, from.header.log_bytes)?,
+    };
+    let setups = setups(&points);
+    let total: u64 = setups.iter().map(|s| robot_iterations(s)).sum();
+    let repetitions: u64 = setups
+        .iter()
+        .map(|s| s.conditions.len() as u64 * u64::from(s.reps))
+        .sum();
+    let (done_before, reps_before) = from.as_ref().map_or((0, 0), |f| done_in(&f.state));
+    // Shown on a terminal once the run has lasted a second, whatever its size: a single
+    // robot's verb model takes longer to train than 10^6 robot-iterations take to run, so
+    // where verb models train, the bar counts repetitions.
+    let (unit, work) = if setups.iter().any(|s| s.verb_model.is_some()) {
+        (Unit::Repetitions, repetitions)
+    } else {
+        (Unit::RobotIterations, total)
+    };
+    let mut progress = Progress::start(unit, work, std::io::stderr().is_terminal());
+    progress.robot_iterations(done_before);
+    progress.repetitions(reps_before, reps_before, repetitions);
+    let reps_done = AtomicU64::new(reps_before);
+    let no_threads = |source| Error::ThreadPool {
+        requested: threads,
+        source,
+    };
+    let started = Instant::now();
+    let finished = |f: experiment::Finished| {
+        log.record(&points[f.point], f.condition, f.batch);
+        let batch = f.reps.len() as u64;
+        let done = reps_done.fetch_add(batch, Ordering::Relaxed);
+        progress.repetitions(batch, done + batch, repetitions);
+    };
+    let tick = |n| progress.robot_iterations(n);
+    let results = match &checkpoints {
+        None => experiment::run_points(&setups, threads.unwrap_or(0), &tick, &finished)
+            .map_err(no_threads)?,
+        Some(spec) => {
+            let folder = dir.join("checkpoint");
+            let scenario_hash = checkpoint::scenario_hash(&setups);
+            let mut save = |state: &ExperimentState| -> Result<(), Error> {
+                let header = Header {
+                    format: FORMAT_VERSION,
+                    motorlex: env!("CARGO_PKG_VERSION").to_owned(),
+                    scenario_hash,
+                    run: spec.clone(),
+                    step: state.step,
+                    log_bytes: log.sync()?,
+                };
+                checkpoint::write(&folder, &header, state, spec.format, spec.keep)?;
+                Ok(())
+            };
+            let stretches = Stretches {
+                every: spec.every,
+                save: &mut save,
+            };
+            let state = from.as_ref().map(|f| &f.state);
+            experiment::run_in_stretches(
+                &setups,
+                threads.unwrap_or(0),
+                state,
+                stretches,
+                &tick,
+                &finished,
+            )
+            .map_err(|e| match e {
+                StretchError::Pool(source) => no_threads(source),
+                StretchError::Save(e) => e,
+                misfit => Error::from(CheckpointError::Misfit {
+                    dir: dir.join("checkpoint"),
+                    why: misfit.to_string(),
+                }),
+            })?
+        }
+    };
+    let elapsed = started.elapsed();
+    progress.finish();
+    log.finish()?;
+    let described: Vec<(&[(String, AxisValue)], &Setup)> = points
+        .iter()
+        .map(|p| (p.parameters.as_slice(), &p.setup))
+        .collect();
+    // Summaries walk the robots in parallel too, on as many threads as the runs.
+    let mut report = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(0))
+        .build()
+        .map_err(no_threads)?
+        .install(|| summarize_points(&described, &results));
+    report.summary.forked_from =
+        checkpoints
+            .and_then(|spec| spec.origin)
+            .map(|origin| ForkedFrom {
+                run: origin.run.display().to_string(),
+                step: origin.step,
+                changes: origin.changes,
+            });
+    write_outputs(&dir, &report)?;
+    show(&human_summary(&report.summary));
+    show(&format!(
+        "\n{}",
+        timing_line(total - done_before, elapsed, &dir)
+    ));
+    Ok(())
+}

@@ -1,0 +1,121 @@
+//! One world of repetitions on its way: spawned anew or restored from a state, run in
+//! stretches of steps, and collected once every robot has had its iterations.
+
+use super::{WorldResults, collect};
+use crate::scenario::Setup;
+use crate::systems;
+use crate::world::{self, Clock, RestoreError, RobotId, Threading, Turns, WorldState};
+use bevy_ecs::prelude::*;
+use bevy_ecs::schedule::Schedule;
+use std::ops::Range;
+use std::sync::Arc;
+
+/// Fewest robots in a world for its per-robot systems to run in parallel (below this, the
+/// parallelism across worlds is the cheaper one) and to prefetch (below this, about 10 MB of
+/// robot state, it fits in cache; the threshold is shared, not tuned for prefetching).
+pub const PARALLEL_ROBOTS: u64 = 4096;
+
+/// A world of repetitions of one condition, with its schedule.
+pub struct Batch {
+    setup: Arc<Setup>,
+    world: World,
+    schedule: Schedule,
+    /// Robots in the world.
+    robots: u64,
+    /// Robot-iterations made so far.
+    done: u64,
+    turns: QueryState<&'static Turns>,
+}
+
+impl Batch {
+    /// The world of repetitions `reps` of condition `condition`, before its first step.
+    pub fn new(setup: Arc<Setup>, condition: usize, reps: Range<u32>) -> Self {
+        let mut world = world::new_world(setup.clone(), condition);
+        for rep in reps {
+            world::spawn_rep(&mut world, rep);
+        }
+        Self::ready(setup, world)
+    }
+
+    /// The world of condition `condition` rebuilt from `state`, to run on as it would have.
+    pub fn restore(
+        setup: Arc<Setup>,
+        condition: usize,
+        state: &WorldState,
+    ) -> Result<Self, RestoreError> {
+        let world = world::restore(setup.clone(), condition, state)?;
+        Ok(Self::ready(setup, world))
+    }
+
+    fn ready(setup: Arc<Setup>, mut world: World) -> Self {
+        world::reserve_histories(&mut world);
+        let robots = world.query::<&RobotId>().iter(&world).count() as u64;
+        let threads = bevy_tasks::ComputeTaskPool::try_get().map_or(1, |pool| pool.thread_num());
+        *world.resource_mut::<Threading>() = Threading {
+            parallel: robots >= PARALLEL_ROBOTS && threads > 1,
+            prefetch: robots >= PARALLEL_ROBOTS,
+        };
+        let mut turns = world.query::<&Turns>();
+        let done = sum(&mut turns, &world);
+        Self {
+            setup,
+            world,
+            schedule: systems::schedule(),
+            robots,
+            done,
+            turns,
+        }
+    }
+
+    /// Steps the world has run.
+    pub fn step(&self) -> u64 {
+        u64::from(self.world.resource::<Clock>().0)
+    }
+
+    /// Whether every robot has had all its iterations.
+    pub fn is_done(&self) -> bool {
+        self.done >= self.robots * u64::from(self.setup.iterations)
+    }
+
+    /// Runs steps until the world has run `until` steps or every robot has had its
+    /// iterations, whichever comes first; `tick` hears how many robot-iterations each step
+    /// made.
+    pub fn advance(&mut self, until: u64, tick: &(dyn Fn(u64) + Sync)) {
+        if self.setup.population.capacity == 0 {
+            // Nobody waits: every step is one iteration of every robot.
+            let end = until.min(u64::from(self.setup.iterations));
+            for _ in self.step()..end {
+                self.schedule.run(&mut self.world);
+                self.done += self.robots;
+                tick(self.robots);
+            }
+        } else {
+            // Steps go on until every robot has had all its iterations; each step a present
+            // caregiver answers at least one robot, so this ends.
+            while !self.is_done() && self.step() < until {
+                self.schedule.run(&mut self.world);
+                let now = sum(&mut self.turns, &self.world);
+                tick(now - self.done);
+                self.done = now;
+            }
+        }
+    }
+
+    /// The world's state now.
+    pub fn snapshot(&mut self) -> WorldState {
+        world::snapshot(&mut self.world)
+    }
+
+    /// Runs the test phase where the scenario has a verb model, and collects the results.
+    pub fn finish(mut self) -> WorldResults {
+        if self.setup.verb_model.is_some() {
+            systems::test_schedule().run(&mut self.world);
+        }
+        collect(&self.setup, &mut self.world)
+    }
+}
+
+/// Iterations had by every robot of `world` together.
+fn sum(turns: &mut QueryState<&'static Turns>, world: &World) -> u64 {
+    turns.iter(world).map(|t| u64::from(t.0)).sum()
+}
