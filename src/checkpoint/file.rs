@@ -2,13 +2,18 @@
 //! what is whole.
 //!
 //! The binary layout: `MLXCKPT\0`, the format version (u32 LE), the header's length (u64 LE)
-//! and the header (postcard), then the state (postcard) in LZ4 blocks of at most
-//! [`BLOCK`] bytes, each as its size, its compressed size (u32 LE each) and its bytes, then
-//! two zero sizes, then a CRC-32 of everything before it (u32 LE). The RON layout: the
-//! checkpoint as RON text, then a line `// crc32 XXXXXXXX` over the text before it.
+//! and the header (postcard), then the state in LZ4 blocks, each as its size, its compressed
+//! size (u32 LE each) and its bytes, then two zero sizes, then a CRC-32 of everything before
+//! it (u32 LE). The first block is the state without its worlds' robots, needs and objects
+//! (postcard), with how many blocks of each follow per world; then, world by world, the
+//! robots, the needs and the objects, [`PER_BLOCK`] to a block (postcard lists). Blocks are
+//! encoded and compressed side by side, which a single postcard stream would not allow.
+//! The RON layout: the checkpoint as RON text, then a line `// crc32 XXXXXXXX` over the
+//! text before it.
 
 use super::{Checkpoint, FORMAT_VERSION, Format, Header, Keep};
-use crate::experiment::ExperimentState;
+use crate::experiment::{ExperimentState, Progress};
+use crate::world::{NeedState, ObjectState, RobotState};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::fs::{self, File};
@@ -18,8 +23,11 @@ use thiserror::Error;
 
 const MAGIC: &[u8; 8] = b"MLXCKPT\0";
 
-/// Most bytes of the encoded state in one LZ4 block.
-const BLOCK: usize = 8 << 20;
+/// Robots, needs or objects in one block.
+const PER_BLOCK: usize = 2048;
+
+/// Most bytes a block may claim to decompress to: far above what [`PER_BLOCK`] robots take.
+const MOST_BLOCK_BYTES: usize = 1 << 30;
 
 /// The comment that ends a RON checkpoint.
 const RON_CRC: &str = "\n// crc32 ";
@@ -175,35 +183,85 @@ struct Borrowed<'a> {
     state: &'a ExperimentState,
 }
 
-/// Writes a checkpoint into `dir` (created if need be), atomically: to a temporary file,
-/// synced, then renamed; with [`Keep::Last`] the earlier ones are removed only then. Returns
-/// the file's path.
-pub fn write(
-    dir: &Path,
-    header: &Header,
-    state: &ExperimentState,
+/// Writes checkpoints into a folder, atomically: each to a temporary file, synced, then
+/// renamed; with [`Keep::Last`] the earlier ones are removed only then. A checkpoint is
+/// encoded at once and written to disk while the run goes on; the next one, or
+/// [`Writer::finish`], waits for it and reports its failure.
+pub struct Writer {
+    dir: PathBuf,
     format: Format,
     keep: Keep,
-) -> Result<PathBuf, CheckpointError> {
-    fs::create_dir_all(dir).map_err(io(dir))?;
-    let final_path = dir.join(name(header.step, format));
-    let temporary = dir.join(format!(".{}.tmp", name(header.step, format)));
-    // The temporary file stands from before the encoding to the rename: a run stopped in
-    // between leaves only it, which reading never takes for a checkpoint.
-    let mut file = File::create(&temporary).map_err(io(&temporary))?;
-    let checkpoint = Borrowed { header, state };
-    let bytes = match format {
-        Format::Bin => encode_bin(&checkpoint),
-        Format::Ron => encode_ron(&checkpoint),
-    };
-    file.write_all(&bytes)
+    pending: Option<std::thread::JoinHandle<Result<PathBuf, CheckpointError>>>,
+}
+
+impl Writer {
+    /// A writer into `dir` (created at the first checkpoint).
+    pub fn new(dir: PathBuf, format: Format, keep: Keep) -> Self {
+        Self {
+            dir,
+            format,
+            keep,
+            pending: None,
+        }
+    }
+
+    /// Writes the checkpoint of `state` with `header`, once the one before is on disk.
+    pub fn write(
+        &mut self,
+        header: &Header,
+        state: ExperimentState,
+    ) -> Result<(), CheckpointError> {
+        self.finish()?;
+        let dir = &self.dir;
+        fs::create_dir_all(dir).map_err(io(dir))?;
+        let final_path = dir.join(name(header.step, self.format));
+        let temporary = dir.join(format!(".{}.tmp", name(header.step, self.format)));
+        // The temporary file stands from before the encoding to the rename: a run stopped
+        // in between leaves only it, which reading never takes for a checkpoint.
+        let file = File::create(&temporary).map_err(io(&temporary))?;
+        let bytes = match self.format {
+            Format::Bin => encode_bin(header, state),
+            Format::Ron => encode_ron(&Borrowed {
+                header,
+                state: &state,
+            }),
+        };
+        let (dir, keep) = (dir.clone(), self.keep);
+        self.pending = Some(std::thread::spawn(move || {
+            put(&dir, file, &bytes, (&temporary, &final_path), keep)?;
+            Ok(final_path)
+        }));
+        Ok(())
+    }
+
+    /// Waits for the checkpoint being written, if any; returns its failure.
+    pub fn finish(&mut self) -> Result<(), CheckpointError> {
+        match self.pending.take().map(std::thread::JoinHandle::join) {
+            None => Ok(()),
+            Some(Ok(written)) => written.map(drop),
+            Some(Err(panic)) => std::panic::resume_unwind(panic),
+        }
+    }
+}
+
+/// Writes `bytes` into `file` at `temporary`, syncs it, renames it to `final_path` and syncs
+/// the folder; then removes the earlier checkpoints (with [`Keep::Last`]) and temporary
+/// files left by a run killed while writing.
+fn put(
+    dir: &Path,
+    mut file: File,
+    bytes: &[u8],
+    (temporary, final_path): (&Path, &Path),
+    keep: Keep,
+) -> Result<(), CheckpointError> {
+    file.write_all(bytes)
         .and_then(|()| file.sync_all())
         .map_err(|e| {
-            let _ = fs::remove_file(&temporary);
-            io(&temporary)(e)
+            let _ = fs::remove_file(temporary);
+            io(temporary)(e)
         })?;
     drop(file);
-    fs::rename(&temporary, &final_path).map_err(io(&final_path))?;
+    fs::rename(temporary, final_path).map_err(io(final_path))?;
     File::open(dir)
         .and_then(|d| d.sync_all())
         .map_err(io(dir))?;
@@ -212,7 +270,6 @@ pub fn write(
             fs::remove_file(&older.path).map_err(io(&older.path))?;
         }
     }
-    // Temporary files left by a run killed while writing.
     for entry in fs::read_dir(dir).map_err(io(dir))?.flatten() {
         let file = entry.file_name();
         if file
@@ -222,17 +279,66 @@ pub fn write(
             let _ = fs::remove_file(entry.path());
         }
     }
-    Ok(final_path)
+    Ok(())
 }
 
-fn encode_bin(checkpoint: &Borrowed) -> Vec<u8> {
-    let header = postcard::to_allocvec(checkpoint.header).expect("a header always serializes");
-    let state = postcard::to_allocvec(checkpoint.state).expect("a state always serializes");
-    let blocks: Vec<(usize, Vec<u8>)> = state
-        .par_chunks(BLOCK)
-        .map(|block| (block.len(), lz4_flex::block::compress(block)))
+/// Blocks of robots, needs and objects that follow the first block, per world.
+type Counts = Vec<[u32; 3]>;
+
+/// The state as blocks: the state without its worlds' robots, needs and objects, with
+/// their block counts; then those, world by world, each block postcard-encoded.
+fn blocks_of(mut state: ExperimentState) -> Vec<Vec<u8>> {
+    let mut counts: Counts = Vec::with_capacity(state.jobs.len());
+    let mut bulk = Vec::new();
+    for job in &mut state.jobs {
+        let Progress::Running(world) = &mut job.progress else {
+            counts.push([0; 3]);
+            continue;
+        };
+        let taken = (
+            std::mem::take(&mut world.robots),
+            std::mem::take(&mut world.needs),
+            std::mem::take(&mut world.objects),
+        );
+        let blocks = |n: usize| n.div_ceil(PER_BLOCK) as u32;
+        counts.push([
+            blocks(taken.0.len()),
+            blocks(taken.1.len()),
+            blocks(taken.2.len()),
+        ]);
+        bulk.push(taken);
+    }
+    /// A block's worth of one world's robots, needs or objects.
+    enum Piece<'a> {
+        Robots(&'a [RobotState]),
+        Needs(&'a [NeedState]),
+        Objects(&'a [ObjectState]),
+    }
+    let mut pieces = Vec::new();
+    for (robots, needs, objects) in &bulk {
+        pieces.extend(robots.chunks(PER_BLOCK).map(Piece::Robots));
+        pieces.extend(needs.chunks(PER_BLOCK).map(Piece::Needs));
+        pieces.extend(objects.chunks(PER_BLOCK).map(Piece::Objects));
+    }
+    let first = postcard::to_allocvec(&(&state, &counts));
+    let mut blocks = vec![first.expect("a state always serializes")];
+    blocks.par_extend(pieces.into_par_iter().map(|piece| {
+        match piece {
+            Piece::Robots(r) => postcard::to_allocvec(r),
+            Piece::Needs(n) => postcard::to_allocvec(n),
+            Piece::Objects(o) => postcard::to_allocvec(o),
+        }
+        .expect("a state always serializes")
+    }));
+    blocks
+}
+
+fn encode_bin(header: &Header, state: ExperimentState) -> Vec<u8> {
+    let header = postcard::to_allocvec(header).expect("a header always serializes");
+    let blocks: Vec<(usize, Vec<u8>)> = blocks_of(state)
+        .into_par_iter()
+        .map(|block| (block.len(), lz4_flex::block::compress(&block)))
         .collect();
-    drop(state);
     let size = blocks.iter().map(|(_, b)| b.len() + 8).sum::<usize>() + header.len() + 40;
     let mut out = Vec::with_capacity(size);
     out.extend_from_slice(MAGIC);
@@ -314,23 +420,65 @@ fn decode_bin(path: &Path, bytes: &[u8]) -> Result<Checkpoint, CheckpointError> 
         .ok_or_else(cut)?;
     let header: Header = postcard::from_bytes(header)
         .map_err(|e| damaged(path, format!("its header does not decode: {e}")))?;
-    let mut state = Vec::new();
+    let mut blocks: Vec<(usize, &[u8])> = Vec::new();
     loop {
         let raw = u32_of(take(&mut rest, 4).ok_or_else(cut)?) as usize;
         let size = u32_of(take(&mut rest, 4).ok_or_else(cut)?) as usize;
         if raw == 0 && size == 0 {
             break;
         }
-        let block = take(&mut rest, size)
-            .filter(|_| raw <= BLOCK)
-            .ok_or_else(cut)?;
-        let block = lz4_flex::block::decompress(block, raw)
-            .map_err(|e| damaged(path, format!("a block does not decompress: {e}")))?;
-        state.extend_from_slice(&block);
+        let block = take(&mut rest, size);
+        blocks.push((
+            raw,
+            block.filter(|_| raw <= MOST_BLOCK_BYTES).ok_or_else(cut)?,
+        ));
     }
-    let state = postcard::from_bytes(&state)
-        .map_err(|e| damaged(path, format!("its state does not decode: {e}")))?;
+    let blocks: Vec<Vec<u8>> = blocks
+        .into_par_iter()
+        .map(|(raw, block)| lz4_flex::block::decompress(block, raw))
+        .collect::<Result<_, _>>()
+        .map_err(|e| damaged(path, format!("a block does not decompress: {e}")))?;
+    let state =
+        assemble(&blocks).map_err(|e| damaged(path, format!("its state does not decode: {e}")))?;
     Ok(Checkpoint { header, state })
+}
+
+/// The state from its blocks, as [`blocks_of`] made them.
+fn assemble(blocks: &[Vec<u8>]) -> Result<ExperimentState, String> {
+    let (first, rest) = blocks.split_first().ok_or("it has no blocks")?;
+    let (mut state, counts): (ExperimentState, Counts) =
+        postcard::from_bytes(first).map_err(|e| e.to_string())?;
+    if counts.len() != state.jobs.len() {
+        return Err("its block counts do not match its worlds".into());
+    }
+    let mut rest = rest.iter();
+    let mut next = |n: u32| -> Result<Vec<&Vec<u8>>, String> {
+        (0..n)
+            .map(|_| rest.next().ok_or_else(|| "blocks are missing".to_owned()))
+            .collect()
+    };
+    fn decode<T: serde::de::DeserializeOwned + Send>(
+        blocks: Vec<&Vec<u8>>,
+    ) -> Result<Vec<T>, String> {
+        let parts: Vec<Vec<T>> = blocks
+            .into_par_iter()
+            .map(|b| postcard::from_bytes(b))
+            .collect::<Result<_, _>>()
+            .map_err(|e| e.to_string())?;
+        Ok(parts.into_iter().flatten().collect())
+    }
+    for (job, [robots, needs, objects]) in state.jobs.iter_mut().zip(counts) {
+        let (r, n, o) = (next(robots)?, next(needs)?, next(objects)?);
+        if let Progress::Running(world) = &mut job.progress {
+            world.robots = decode(r)?;
+            world.needs = decode(n)?;
+            world.objects = decode(o)?;
+        }
+    }
+    if next(1).is_ok() {
+        return Err("it has blocks left over".into());
+    }
+    Ok(state)
 }
 
 /// The version of a RON checkpoint, read before the rest.

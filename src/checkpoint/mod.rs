@@ -10,7 +10,7 @@
 
 mod file;
 
-pub use file::{CheckpointError, Found, latest, list, read, write};
+pub use file::{CheckpointError, Found, Writer, latest, list, read};
 
 use crate::experiment::ExperimentState;
 use crate::physics::Physics;
@@ -130,3 +130,6 @@ pub fn scenario_hash(setups: &[std::sync::Arc<Setup>]) -> u64 {
         fnv(fnv(hash, &encoded), skipped.as_bytes())
     })
 }
+
+#[cfg(test)]
+mod tests;

@@ -3,7 +3,9 @@
 
 use super::describe::robot_iterations;
 use super::show;
-use crate::checkpoint::{self, Checkpoint, CheckpointError, FORMAT_VERSION, Header, RunSpec};
+use crate::checkpoint::{
+    self, Checkpoint, CheckpointError, FORMAT_VERSION, Header, RunSpec, Writer,
+};
 use crate::error::Error;
 use crate::experiment::{self, ExperimentState, Progress as Stage, StretchError, Stretches};
 use crate::physics::Physics;
@@ -167,9 +169,9 @@ pub(super) fn execute(job: Job) -> Result<(), Error> {
         None => experiment::run_points(&setups, threads.unwrap_or(0), &tick, &finished)
             .map_err(no_threads)?,
         Some(spec) => {
-            let folder = dir.join("checkpoint");
+            let mut writer = Writer::new(dir.join("checkpoint"), spec.format, spec.keep);
             let scenario_hash = checkpoint::scenario_hash(&setups);
-            let mut save = |state: &ExperimentState| -> Result<(), Error> {
+            let mut save = |state: ExperimentState| -> Result<(), Error> {
                 let header = Header {
                     format: FORMAT_VERSION,
                     motorlex: env!("CARGO_PKG_VERSION").to_owned(),
@@ -178,15 +180,14 @@ pub(super) fn execute(job: Job) -> Result<(), Error> {
                     step: state.step,
                     log_bytes: log.sync()?,
                 };
-                checkpoint::write(&folder, &header, state, spec.format, spec.keep)?;
-                Ok(())
+                Ok(writer.write(&header, state)?)
             };
             let stretches = Stretches {
                 every: spec.every,
                 save: &mut save,
             };
             let state = from.as_ref().map(|f| &f.state);
-            experiment::run_in_stretches(
+            let results = experiment::run_in_stretches(
                 &setups,
                 threads.unwrap_or(0),
                 state,
@@ -201,7 +202,9 @@ pub(super) fn execute(job: Job) -> Result<(), Error> {
                     dir: dir.join("checkpoint"),
                     why: misfit.to_string(),
                 }),
-            })?
+            })?;
+            writer.finish()?;
+            results
         }
     };
     let elapsed = started.elapsed();

@@ -84,7 +84,7 @@ pub struct Stretches<'a, E> {
     /// Steps in a stretch, at least 1.
     pub every: u64,
     /// Hears the experiment's state after every stretch but the last.
-    pub save: &'a mut dyn FnMut(&ExperimentState) -> Result<(), E>,
+    pub save: &'a mut dyn FnMut(ExperimentState) -> Result<(), E>,
 }
 
 /// Runs every condition of every point as [`super::run_points`] does, in stretches of
@@ -178,7 +178,7 @@ pub fn run_in_stretches<E: std::error::Error + 'static>(
         step = until;
         if worlds.iter().any(|w| matches!(w, Job::Running(_))) {
             let state = pool.install(|| state_of(step, &plan, &mut worlds));
-            (stretches.save)(&state).map_err(StretchError::Save)?;
+            (stretches.save)(state).map_err(StretchError::Save)?;
         }
     }
     let batches = plan

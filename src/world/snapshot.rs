@@ -4,6 +4,7 @@
 use super::components::*;
 use super::robot::RobotState;
 use bevy_ecs::prelude::*;
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// A need entity and its components.
@@ -69,9 +70,11 @@ pub fn snapshot(world: &mut World) -> WorldState {
         .query_filtered::<Entity, With<RobotId>>()
         .iter(world)
         .collect();
+    // Robots are read side by side: in a large world they are most of its state.
+    let read: &World = world;
     let robots = robots
-        .into_iter()
-        .filter_map(|robot| RobotState::read(world.entity(robot)))
+        .par_iter()
+        .filter_map(|&robot| RobotState::read(read.entity(robot)))
         .collect();
     let mut motivations = world.query::<&Motivation>();
     let needs = world
