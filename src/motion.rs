@@ -153,6 +153,13 @@ pub fn plan(
         Gesture::Point => {
             let toward = (object - shoulder).normalize_or_zero();
             let mut at = object - toward * scene.point_short;
+            // Far out of reach (a metre past every pose's reach): the walk back starts there,
+            // not at the object, so that it takes a few dozen steps whatever the distance.
+            if let Some((from, bound)) = body.reach_bound(&arm.chain)
+                && at.distance(from) > bound + 1.0
+            {
+                at = from + (at - from).normalize_or_zero() * (bound + 1.0);
+            }
             // Out of reach: point as far along the line as the arm gets.
             let mut pose = reach(at, &rest, open);
             while pose.is_err() && (at - shoulder).length() > 0.2 {

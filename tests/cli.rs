@@ -202,6 +202,82 @@ fn zero_and_negative_reps() {
 }
 
 #[test]
+fn a_run_too_large_to_count_is_located() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = variant(
+        dir.path(),
+        "huge.ron",
+        "population: Population(robots: 1, caregivers: 1),",
+        "population: Population(robots: 4000000000, caregivers: 1),",
+    );
+    let path = {
+        let text = std::fs::read_to_string(&path).unwrap();
+        let text = text.replace("reps: 20", "reps: 1000000");
+        std::fs::write(
+            &path,
+            text.replace("iterations: 300", "iterations: 10000000"),
+        )
+        .unwrap();
+        path
+    };
+    assert_rejected(&path, "21:36", "more robot-iterations than can be counted");
+}
+
+#[test]
+fn a_run_that_would_not_fit_in_memory_is_refused_before_it_starts() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = variant(
+        dir.path(),
+        "billion.ron",
+        "population: Population(robots: 1, caregivers: 1),",
+        "population: Population(robots: 1000000000, caregivers: 100000),",
+    );
+    // About 3 TB: more than any machine this runs on has.
+    assert_rejected(&path, "21:36", "the run would need about");
+    let check = motorlex(&["check", "scenarios/population_100k.ron"]);
+    let stdout = text(&check.stdout);
+    assert!(
+        stdout.contains("memory: about")
+            && stdout.contains("100000 robots in the worlds held at once"),
+        "{stdout}"
+    );
+}
+
+#[test]
+fn an_object_far_out_of_reach_is_judged_at_once() {
+    let dir = tempfile::tempdir().unwrap();
+    for z in ["1000.0", "1e30"] {
+        let path = variant(
+            dir.path(),
+            &format!("far{z}.ron"),
+            "position: (0.40, -0.05, 0.90)",
+            &format!("position: (0.40, -0.05, {z})"),
+        );
+        // Before, 1000 m took 27 s and 1e30 m did not end: a deadline, not a timing.
+        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_motorlex"))
+            .args(["check", path.to_str().unwrap()])
+            .stdout(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
+        while child.try_wait().unwrap().is_none() {
+            if std::time::Instant::now() > deadline {
+                child.kill().unwrap();
+                panic!("check of an object at z = {z} m did not end within 60 s");
+            }
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+        let out = child.wait_with_output().unwrap();
+        assert_eq!(out.status.code(), Some(0));
+        assert!(
+            text(&out.stdout).contains("bear (out of reach)"),
+            "{}",
+            text(&out.stdout)
+        );
+    }
+}
+
+#[test]
 fn window_larger_than_the_run() {
     let dir = tempfile::tempdir().unwrap();
     let path = variant(dir.path(), "window.ron", "window: 50", "window: 500");
@@ -257,6 +333,28 @@ fn bad_flags() {
         &["run", "scenarios/paper_control.ron", "--reps", "0"],
         &["run", "scenarios/paper_control.ron", "--reps", "-2"],
         &["run", "scenarios/paper_control.ron", "--threads", "0"],
+        &["run", "scenarios/paper_control.ron", "--reps", "2000000"],
+        &[
+            "run",
+            "scenarios/paper_control.ron",
+            "--checkpoint-every",
+            "0",
+        ],
+        &[
+            "run",
+            "scenarios/paper_control.ron",
+            "--checkpoint-keep",
+            "some",
+        ],
+        &[
+            "run",
+            "scenarios/paper_control.ron",
+            "--checkpoint-format",
+            "xml",
+        ],
+        &["resume"],
+        &["fork", "runs/x", "--out", "y"],
+        &["snapshot", "scenarios/paper_control.ron"],
         &["run", "scenarios/paper_control.ron", "--physics", "wobbly"],
         &["run"],
         &["fly"],

@@ -50,12 +50,15 @@ pub(super) fn describe_body(body: &Body) -> String {
     out
 }
 
-/// Robot-iterations of a whole run of `setup`.
+/// Robot-iterations of a whole run of `setup` (at most `u64::MAX`).
 pub(super) fn robot_iterations(setup: &Setup) -> u64 {
-    u64::from(setup.reps)
-        * u64::from(setup.iterations)
-        * u64::from(setup.population.robots)
-        * setup.conditions.len() as u64
+    [
+        u64::from(setup.iterations),
+        u64::from(setup.population.robots),
+        setup.conditions.len() as u64,
+    ]
+    .into_iter()
+    .fold(u64::from(setup.reps), u64::saturating_mul)
 }
 
 pub(super) fn describe(setup: &Setup) -> String {
@@ -107,4 +110,34 @@ pub(super) fn describe(setup: &Setup) -> String {
         );
     }
     out
+}
+
+/// A number of bytes in the unit that fits: `512 B`, `4.7 KB`, `3.3 GB`.
+pub(super) fn size(bytes: u64) -> String {
+    let units = ["B", "KB", "MB", "GB", "TB", "PB", "EB"];
+    let mut value = bytes as f64;
+    let mut unit = 0;
+    while value >= 999.95 && unit + 1 < units.len() {
+        value /= 1000.0;
+        unit += 1;
+    }
+    if unit == 0 {
+        format!("{bytes} B")
+    } else {
+        format!("{value:.1} {}", units[unit])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::size;
+
+    #[test]
+    fn sizes_read_in_the_unit_that_fits() {
+        assert_eq!(size(512), "512 B");
+        assert_eq!(size(4_700), "4.7 KB");
+        assert_eq!(size(999_960), "1.0 MB");
+        assert_eq!(size(3_310_000_000), "3.3 GB");
+        assert_eq!(size(u64::MAX), "18.4 EB");
+    }
 }

@@ -147,6 +147,7 @@ pub(super) fn prepare(
         .map_err(|e| Error::Usage(format!("the changed scenario cannot be written: {e}")))?;
     let mut points = scenario::plan(&spec.scenario, &source)?;
     run::override_points(&mut points, spec.seed, spec.reps, spec.physics);
+    run::fits(&points, (&spec.scenario, &source), threads, true)?;
     // A caregiver carries its condition's presence schedule: the changed one replaces it.
     for job in &mut from.state.jobs {
         if let Progress::Running(world) = &mut job.progress {

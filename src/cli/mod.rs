@@ -157,7 +157,9 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
             Ok(())
         }
         Task::Check { scenario } => {
-            let points = scenario::load_plan(&scenario)?;
+            let source = scenario::read(&scenario)?;
+            let points = scenario::plan(&scenario, &source)?;
+            let estimate = run::fits(&points, (&scenario, &source), None, false)?;
             if let Some(first) = points.first() {
                 show(&describe(&first.setup));
             }
@@ -172,8 +174,15 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
                     show(&format!("    {}\n", values.join(", ")));
                 }
             }
-            let total: u64 = points.iter().map(|p| robot_iterations(&p.setup)).sum();
+            let total =
+                (points.iter().map(|p| robot_iterations(&p.setup))).fold(0, u64::saturating_add);
             show(&format!("  {total} robot-iterations in all\n"));
+            show(&format!(
+                "  memory: about {} ({} per robot, {} robots in the worlds held at once)\n",
+                describe::size(estimate.bytes),
+                describe::size(estimate.per_robot),
+                estimate.robots_at_once
+            ));
             Ok(())
         }
         Task::Run {
@@ -188,8 +197,8 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
             checkpoint_format,
             force,
         } => {
-            if reps == Some(0) {
-                return Err(Error::Usage("--reps must be at least 1".into()));
+            if reps.is_some_and(|r| !(1..=1_000_000).contains(&r)) {
+                return Err(Error::Usage("--reps must be between 1 and 1000000".into()));
             }
             if checkpoint_every == Some(0) {
                 return Err(Error::Usage("--checkpoint-every must be at least 1".into()));
@@ -207,7 +216,7 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
             let every = checkpoint_every.or(policy.map(|p| p.every));
             let checkpoints = every.map(|every| RunSpec {
                 scenario: scenario.clone(),
-                source,
+                source: source.clone(),
                 seed,
                 reps,
                 physics,
@@ -218,6 +227,7 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
                 format: (checkpoint_format.or(policy.map(|p| p.format))).unwrap_or_default(),
                 origin: None,
             });
+            run::fits(&points, (&scenario, &source), threads, every.is_some())?;
             run::claim_folder(&dir, force)?;
             run::execute(run::Job {
                 points,
@@ -235,6 +245,7 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
             }
             let spec = from.header.run.clone();
             let points = run::points_of(&spec, &path, from.header.scenario_hash)?;
+            run::fits(&points, (&spec.scenario, &spec.source), threads, true)?;
             eprintln!(
                 "resuming {} from step {} ({})",
                 spec.scenario.display(),

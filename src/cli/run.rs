@@ -1,13 +1,15 @@
 //! Making a run, from the start or from a checkpoint: the experiment, its log, its
 //! checkpoints and its outputs.
 
-use super::describe::robot_iterations;
+use super::describe::{robot_iterations, size};
 use super::show;
 use crate::checkpoint::{
     self, Checkpoint, CheckpointError, FORMAT_VERSION, Header, RunSpec, Writer,
 };
-use crate::error::Error;
-use crate::experiment::{self, ExperimentState, Progress as Stage, StretchError, Stretches};
+use crate::error::{Diagnostics, Error, Located};
+use crate::experiment::{
+    self, ExperimentState, Progress as Stage, StretchError, Stretches, memory,
+};
 use crate::physics::Physics;
 use crate::report::{
     ForkedFrom, Progress, RunLog, Unit, human_summary, prepare_output, summarize_points,
@@ -70,6 +72,38 @@ pub(super) fn points_of(spec: &RunSpec, path: &Path, hash: u64) -> Result<Vec<Po
 
 fn setups(points: &[Point]) -> Vec<Arc<Setup>> {
     points.iter().map(|p| Arc::new(p.setup.clone())).collect()
+}
+
+/// The memory a run of `points` will take on `threads` threads (`all_at_once` with
+/// checkpoints), refused with a located error where it is more than the machine has left.
+pub(super) fn fits(
+    points: &[Point],
+    (path, source): (&Path, &str),
+    threads: Option<usize>,
+    all_at_once: bool,
+) -> Result<memory::Estimate, Error> {
+    let workers = threads.unwrap_or_else(rayon::current_num_threads) as u64;
+    let estimate = memory::estimate(&setups(points), workers, all_at_once);
+    match memory::available() {
+        Some(available) if estimate.bytes > available => {
+            use crate::scenario::locate::{PathStep::Field, line_col, locate};
+            let at = locate(source, &[Field("population"), Field("robots")]);
+            let (line, col) = line_col(source, at);
+            Err(Error::Input(Diagnostics(vec![Located {
+                path: path.to_owned(),
+                line,
+                col,
+                message: format!(
+                    "the run would need about {} of memory ({} per robot, {} robots in the worlds held at once), and this machine has {} available",
+                    size(estimate.bytes),
+                    size(estimate.per_robot),
+                    estimate.robots_at_once,
+                    size(available)
+                ),
+            }])))
+        }
+        _ => Ok(estimate),
+    }
 }
 
 /// The files a run writes into its folder.
@@ -135,7 +169,7 @@ pub(super) fn execute(job: Job) -> Result<(), Error> {
         Some(from) => RunLog::resume(&dir, from.header.log_bytes)?,
     };
     let setups = setups(&points);
-    let total: u64 = setups.iter().map(|s| robot_iterations(s)).sum();
+    let total = (setups.iter().map(|s| robot_iterations(s))).fold(0, u64::saturating_add);
     let repetitions: u64 = setups
         .iter()
         .map(|s| s.conditions.len() as u64 * u64::from(s.reps))

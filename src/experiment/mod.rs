@@ -20,6 +20,7 @@ use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
 mod batch;
+pub mod memory;
 mod stretches;
 
 pub use batch::{Batch, PARALLEL_ROBOTS};

@@ -49,6 +49,13 @@ impl Ik {
         target: DVec3,
         start: &[f64],
     ) -> Result<Vec<f64>, Unreachable> {
+        // Beyond every pose's reach: judged at once, not by descents that cannot arrive.
+        if let Some((shoulder, bound)) = body.reach_bound(chain) {
+            let beyond = target.distance(shoulder) - bound;
+            if beyond > self.tolerance {
+                return Err(Unreachable { closest: beyond });
+            }
+        }
         let n = chain.joints.len();
         // Fixed restarts: poses spread over the joint ranges by a fixed pseudo-random
         // sequence, so that a start caught at a singularity or a limit has others.

@@ -276,6 +276,28 @@ impl Body {
         let tip = self.forward(chain, &[]).translation;
         Some((shoulder, tip.distance(self.joint_origin(shoulder))))
     }
+
+    /// The chain's shoulder position and a bound on how far from it the tip can ever be,
+    /// whatever the joint positions: the lengths from each movable joint to the next and to
+    /// the tip, added up (metres). `None` for a chain that cannot move or that slides (a
+    /// prismatic joint has no such bound short of its limits).
+    pub fn reach_bound(&self, chain: &Chain) -> Option<(DVec3, f64)> {
+        let kinds = chain.joints.iter().map(|&j| self.joints[j].kind);
+        if kinds.clone().any(|k| k == JointKind::Prismatic) {
+            return None;
+        }
+        let moving: Vec<DVec3> = (chain.joints.iter())
+            .filter(|&&j| self.joints[j].kind.moves())
+            .map(|&j| self.joint_origin(j))
+            .collect();
+        let (&shoulder, _) = moving.split_first()?;
+        let tip = self.forward(chain, &[]).translation;
+        let bound = (moving.windows(2))
+            .map(|pair| pair[0].distance(pair[1]))
+            .sum::<f64>()
+            + moving.last().map_or(0.0, |last| last.distance(tip));
+        Some((shoulder, bound))
+    }
 }
 
 #[cfg(test)]

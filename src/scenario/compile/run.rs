@@ -36,6 +36,26 @@ pub(super) fn validate(s: &Scenario, p: &mut Problems) {
             )
         },
     );
+    // Every count of the run's work and outputs is a u64.
+    let work = [
+        s.reps,
+        s.iterations,
+        i64::from(s.population.robots),
+        s.conditions.len() as i64,
+    ]
+    .iter()
+    .map(|&n| u128::try_from(n.max(0)).unwrap_or(0))
+    .fold(1u128, |product, n| product.saturating_mul(n));
+    check(
+        p,
+        work <= u128::from(u64::MAX),
+        vec![Field("population"), Field("robots")],
+        || {
+            format!(
+                "reps x iterations x robots x conditions is {work}, more robot-iterations than can be counted (2^64)"
+            )
+        },
+    );
     if let Some(policy) = &s.checkpoint {
         check(
             p,

@@ -1,0 +1,114 @@
+//! How much memory a run will take, estimated before anything is spawned: one robot and one
+//! caregiver of each point are spawned alone and measured, and scaled to the worlds that a
+//! run holds at once.
+
+use crate::scenario::{MemoryScope, Population, Setup, TableScope};
+use crate::world::{NeedState, ObjectState, WorldState, new_world, snapshot, spawn_rep};
+use std::mem::size_of;
+use std::sync::Arc;
+
+/// A run's memory, estimated.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Estimate {
+    /// Bytes per robot in a world, with its share of needs, objects and caregivers, at the
+    /// end of its iterations (the largest point's).
+    pub per_robot: u64,
+    /// Robots in the worlds held at once.
+    pub robots_at_once: u64,
+    /// Bytes in all: the worlds held at once, and every robot's results kept to the end.
+    pub bytes: u64,
+}
+
+/// A world of one robot and one caregiver of `setup`, measured: bytes per robot (with its
+/// needs, objects and history at full length, and its share of caregivers and tables), and
+/// bytes of each robot's results.
+fn per_robot(setup: &Setup) -> (u64, u64) {
+    let population = Population {
+        robots: 1,
+        caregivers: 1,
+        ..setup.population.clone()
+    };
+    let one = Arc::new(Setup {
+        population,
+        reps: 1,
+        ..setup.clone()
+    });
+    let mut world = new_world(one, 0);
+    spawn_rep(&mut world, 0);
+    let WorldState {
+        robots, caregivers, ..
+    } = snapshot(&mut world);
+    let robot: u64 = robots.iter().map(bytes).sum();
+    let history = 2 * u64::from(setup.iterations);
+    let needs = (setup.needs.len() * size_of::<NeedState>()) as u64;
+    let objects = (setup.objects.len() * size_of::<ObjectState>()) as u64;
+    let p = &setup.population;
+    let share = |per_thing: u64, things: u64| per_thing * things / u64::from(p.robots.max(1));
+    let objects = match p.table {
+        TableScope::PerRobot => objects,
+        TableScope::Shared => share(objects, u64::from(p.caregivers)),
+    };
+    let caregiver: u64 = caregivers.iter().map(bytes).sum();
+    // A caregiver with a mind per robot holds one more table per robot it meets.
+    let minds = match p.memory {
+        MemoryScope::Shared => share(caregiver, u64::from(p.caregivers)),
+        MemoryScope::PerRobot => caregiver,
+    };
+    let results = history + 64;
+    (robot + history + needs + objects + minds, results)
+}
+
+/// A value's inline size plus its encoded length: a fair stand-in for what it holds on the
+/// heap as well.
+fn bytes<T: serde::Serialize>(value: &T) -> u64 {
+    let encoded = postcard::experimental::serialized_size(value).unwrap_or(0);
+    (size_of::<T>() + encoded) as u64
+}
+
+/// The memory a run of `setups` (one per point) will take on `workers` threads; `all_at_once`
+/// where every world is held side by side (a run with checkpoints, which also copies the
+/// worlds' state while writing one).
+pub fn estimate(setups: &[Arc<Setup>], workers: u64, all_at_once: bool) -> Estimate {
+    let mut per_world: Vec<u64> = Vec::new();
+    let (mut largest, mut results) = (0u64, 0u64);
+    for setup in setups {
+        let (robot, result) = per_robot(setup);
+        largest = largest.max(robot);
+        let robots = u64::from(setup.population.robots);
+        let reps = u64::from(setup.reps);
+        let batch = reps.div_ceil(workers * 2).clamp(1, 128);
+        for _ in 0..setup.conditions.len() {
+            for start in (0..reps).step_by(batch as usize) {
+                per_world.push(robots.saturating_mul(batch.min(reps - start)));
+            }
+        }
+        results = results.saturating_add(
+            (robots.saturating_mul(reps))
+                .saturating_mul(setup.conditions.len() as u64)
+                .saturating_mul(result),
+        );
+    }
+    per_world.sort_unstable_by(|a, b| b.cmp(a));
+    let held = if all_at_once {
+        per_world.len()
+    } else {
+        workers as usize
+    };
+    let robots_at_once = (per_world.iter().take(held)).fold(0u64, |sum, &n| sum.saturating_add(n));
+    let copies = if all_at_once { 2 } else { 1 };
+    Estimate {
+        per_robot: largest,
+        robots_at_once,
+        bytes: (robots_at_once.saturating_mul(largest))
+            .saturating_mul(copies)
+            .saturating_add(results),
+    }
+}
+
+/// Bytes of memory the system can still give, where it says (Linux's `MemAvailable`).
+pub fn available() -> Option<u64> {
+    let info = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = info.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
