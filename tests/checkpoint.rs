@@ -691,3 +691,56 @@ fn a_run_killed_at_random_moments_resumes_to_the_same_bytes() {
         "only {killed} of 4 runs were killed before they ended"
     );
 }
+
+/// Runs `motorlex ARGS` with files limited to `blocks` 512-byte blocks (a full disk, as the
+/// process meets it: writes past the limit fail with EFBIG).
+fn with_file_limit(blocks: u32, args: &[&str]) -> Output {
+    Command::new("sh")
+        .arg("-c")
+        .arg(format!(
+            "ulimit -f {blocks}; trap '' XFSZ; exec \"$0\" \"$@\""
+        ))
+        .arg(env!("CARGO_BIN_EXE_motorlex"))
+        .args(args)
+        .output()
+        .expect("sh runs")
+}
+
+#[test]
+fn a_full_disk_fails_the_run_as_the_machines_fault_and_leaves_no_summary() {
+    let dir = tempfile::tempdir().unwrap();
+    for (blocks, file) in [
+        (4, "checkpoint/.step-0000000050.bin.tmp"),
+        (30, "reward.svg"),
+    ] {
+        let out = dir.path().join(format!("out{blocks}"));
+        let run = with_file_limit(
+            blocks,
+            &[
+                "run",
+                "scenarios/paper_control.ron",
+                "--reps",
+                "2",
+                "--out",
+                s(&out),
+                "--checkpoint-every",
+                "50",
+            ],
+        );
+        let stderr = text(&run.stderr);
+        assert_eq!(run.status.code(), Some(1), "{stderr}");
+        assert!(
+            stderr.contains(file) && stderr.contains("File too large"),
+            "{stderr:?} should name {file}"
+        );
+        assert!(!stderr.contains("panicked"), "{stderr}");
+        assert!(
+            !out.join("summary.json").exists(),
+            "no summary claims the run"
+        );
+        assert!(
+            !out.join(file).exists() || !file.ends_with(".tmp"),
+            "no temporary file left"
+        );
+    }
+}

@@ -116,6 +116,15 @@ pub enum BodyError {
     /// More than one link without a parent.
     #[error("several root links: {}", .0.join(", "))]
     SeveralRoots(Vec<String>),
+    /// A joint's numbers cannot describe a motion: an origin that is not finite, a zero
+    /// axis, limits the wrong way round.
+    #[error("joint \"{joint}\": {why}")]
+    BadJoint {
+        /// The joint.
+        joint: String,
+        /// What is wrong.
+        why: &'static str,
+    },
     /// A joint the caller asked for is not in the body.
     #[error("no joint named \"{0}\"")]
     UnknownJoint(String),
@@ -166,13 +175,26 @@ impl Body {
                 urdf_rs::JointType::Prismatic => JointKind::Prismatic,
                 _ => JointKind::Fixed,
             };
-            let axis = DVec3::from(j.axis.xyz.0)
-                .try_normalize()
-                .unwrap_or(DVec3::X);
+            let bad = |why| BodyError::BadJoint {
+                joint: j.name.clone(),
+                why,
+            };
+            let numbers = j.origin.xyz.0.iter().chain(&j.origin.rpy.0);
+            if !numbers.chain(&j.axis.xyz.0).all(|v| v.is_finite()) {
+                return Err(bad("its origin and axis must be finite numbers"));
+            }
+            let axis = match DVec3::from(j.axis.xyz.0).try_normalize() {
+                Some(axis) => axis,
+                None if kind.moves() => return Err(bad("a moving joint needs a non-zero axis")),
+                None => DVec3::X,
+            };
             let (lower, upper) = match kind {
                 JointKind::Continuous => (f64::NEG_INFINITY, f64::INFINITY),
                 _ => (j.limit.lower, j.limit.upper),
             };
+            if kind.moves() && (lower.is_nan() || upper.is_nan() || lower > upper) {
+                return Err(bad("its lower limit must not be above its upper limit"));
+            }
             joints.push(Joint {
                 name: j.name.clone(),
                 kind,
