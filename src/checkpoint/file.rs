@@ -367,11 +367,16 @@ fn encode_ron(checkpoint: &Borrowed) -> Vec<u8> {
 
 /// Reads the checkpoint at `path`, refusing one that is damaged or of another version.
 pub fn read(path: &Path) -> Result<Checkpoint, CheckpointError> {
-    let bytes = fs::read(path).map_err(io(path))?;
+    decode(path, &fs::read(path).map_err(io(path))?)
+}
+
+/// The checkpoint in `bytes`, read from `path` (named in errors), refusing one that is
+/// damaged or of another version.
+pub fn decode(path: &Path, bytes: &[u8]) -> Result<Checkpoint, CheckpointError> {
     if bytes.starts_with(MAGIC) {
-        decode_bin(path, &bytes)
+        decode_bin(path, bytes)
     } else {
-        decode_ron(path, &bytes)
+        decode_ron(path, bytes)
     }
 }
 

@@ -10,7 +10,7 @@
 
 mod file;
 
-pub use file::{CheckpointError, Found, Writer, latest, list, read};
+pub use file::{CheckpointError, Found, Writer, decode, latest, list, read};
 
 use crate::experiment::ExperimentState;
 use crate::physics::Physics;

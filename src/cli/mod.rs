@@ -144,7 +144,7 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
             let bundled = urdf.to_str().and_then(bodies::bundled);
             let text = match bundled {
                 Some(text) => text.to_owned(),
-                None => std::fs::read_to_string(&urdf).map_err(|e| {
+                None => scenario::read_text(&urdf).map_err(|e| {
                     Error::Usage(format!(
                         "{}: cannot read the robot description: {e}",
                         urdf.display()

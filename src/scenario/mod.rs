@@ -32,9 +32,30 @@ pub struct Point {
     pub setup: Setup,
 }
 
+/// Most bytes of an input file (a scenario, a robot description).
+pub const MAX_INPUT_BYTES: u64 = 64 << 20;
+
+/// The text of input file `path`: a regular file (not a device or a pipe, which could be
+/// endless) of at most [`MAX_INPUT_BYTES`].
+pub fn read_text(path: &Path) -> std::io::Result<String> {
+    use std::io::{Error, ErrorKind, Read};
+    let file = std::fs::File::open(path)?;
+    let meta = file.metadata()?;
+    if !meta.is_file() {
+        return Err(Error::new(ErrorKind::InvalidInput, "not a regular file"));
+    }
+    if meta.len() > MAX_INPUT_BYTES {
+        let mb = MAX_INPUT_BYTES >> 20;
+        return Err(Error::new(ErrorKind::InvalidInput, format!("larger than {mb} MB")));
+    }
+    let mut text = String::new();
+    file.take(MAX_INPUT_BYTES).read_to_string(&mut text)?;
+    Ok(text)
+}
+
 /// The text of scenario file `path`; a file that cannot be read is located at its start.
 pub fn read(path: &Path) -> Result<String, Diagnostics> {
-    std::fs::read_to_string(path).map_err(|e| {
+    read_text(path).map_err(|e| {
         Diagnostics(vec![Located {
             path: path.to_owned(),
             line: 1,

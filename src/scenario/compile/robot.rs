@@ -193,7 +193,7 @@ fn load_arm(r: &Robot, scenario_path: &Path, p: &mut Problems) -> Option<(Body, 
                 .parent()
                 .unwrap_or(Path::new(""))
                 .join(&r.body);
-            let body = std::fs::read_to_string(&path)
+            let body = crate::scenario::read_text(&path)
                 .map_err(|e| {
                     format!(
                         "cannot read the robot description {}: {e} (robot.body is a URDF's \
