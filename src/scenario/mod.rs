@@ -46,7 +46,10 @@ pub fn read_text(path: &Path) -> std::io::Result<String> {
     }
     if meta.len() > MAX_INPUT_BYTES {
         let mb = MAX_INPUT_BYTES >> 20;
-        return Err(Error::new(ErrorKind::InvalidInput, format!("larger than {mb} MB")));
+        return Err(Error::new(
+            ErrorKind::InvalidInput,
+            format!("larger than {mb} MB"),
+        ));
     }
     let mut text = String::new();
     file.take(MAX_INPUT_BYTES).read_to_string(&mut text)?;
