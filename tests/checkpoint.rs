@@ -557,6 +557,11 @@ fn a_fork_refuses_what_cannot_change_and_says_why() {
         "a presence schedule is a list",
     );
     refused("50", "robot.h", "write FIELD=VALUE");
+    // Not into the run it forks, even with --force: that would remove what it reads.
+    let own = motorlex(&["fork", s(&full), "--at", "50", "--out", s(&full), "--force"]);
+    assert_eq!(own.status.code(), Some(2), "{}", text(&own.stderr));
+    assert!(text(&own.stderr).contains("a folder of its own"));
+    assert!(full.join("summary.json").exists() && full.join("checkpoint").exists());
     // What can change does: a longer run.
     let longer = dir.path().join("longer");
     ok(&[

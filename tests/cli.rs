@@ -278,6 +278,29 @@ fn an_object_far_out_of_reach_is_judged_at_once() {
 }
 
 #[test]
+fn a_named_pipe_or_a_device_is_not_read() {
+    let dir = tempfile::tempdir().unwrap();
+    let fifo = dir.path().join("pipe.ron");
+    let made = std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap();
+    assert!(made.success());
+    for path in [fifo.to_str().unwrap(), "/dev/zero"] {
+        // Opening a pipe would wait for a writer, reading /dev/zero would never end.
+        let out = motorlex(&["check", path]);
+        let stderr = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{stderr}");
+        assert!(
+            stderr.contains(&format!(
+                "{path}:1:1: cannot read the scenario: not a regular file"
+            )),
+            "{stderr}"
+        );
+    }
+}
+
+#[test]
 fn window_larger_than_the_run() {
     let dir = tempfile::tempdir().unwrap();
     let path = variant(dir.path(), "window.ron", "window: 50", "window: 500");

@@ -86,6 +86,14 @@ pub enum CheckpointError {
         /// What does not fit.
         why: String,
     },
+    /// A part of the state is larger than a block of the format can hold.
+    #[error(
+        "a checkpoint block of {bytes} bytes is more than the format holds (1 GiB): too many caregivers or ended worlds' results for one block"
+    )]
+    TooLarge {
+        /// The block's size.
+        bytes: usize,
+    },
     /// No checkpoint in the folder is whole.
     #[error("{}: no complete checkpoint{}", dir.display(), skipped_list(skipped))]
     NoneWhole {
@@ -221,11 +229,14 @@ impl Writer {
         let file = File::create(&temporary).map_err(io(&temporary))?;
         let bytes = match self.format {
             Format::Bin => encode_bin(header, state),
-            Format::Ron => encode_ron(&Borrowed {
+            Format::Ron => Ok(encode_ron(&Borrowed {
                 header,
                 state: &state,
-            }),
+            })),
         };
+        let bytes = bytes.inspect_err(|_| {
+            let _ = fs::remove_file(&temporary);
+        })?;
         let (dir, keep) = (dir.clone(), self.keep);
         self.pending = Some(std::thread::spawn(move || {
             put(&dir, file, &bytes, (&temporary, &final_path), keep)?;
@@ -333,10 +344,13 @@ fn blocks_of(mut state: ExperimentState) -> Vec<Vec<u8>> {
     blocks
 }
 
-fn encode_bin(header: &Header, state: ExperimentState) -> Vec<u8> {
+fn encode_bin(header: &Header, state: ExperimentState) -> Result<Vec<u8>, CheckpointError> {
     let header = postcard::to_allocvec(header).expect("a header always serializes");
-    let blocks: Vec<(usize, Vec<u8>)> = blocks_of(state)
-        .into_par_iter()
+    let blocks = blocks_of(state);
+    if let Some(block) = blocks.iter().find(|b| b.len() > MOST_BLOCK_BYTES) {
+        return Err(CheckpointError::TooLarge { bytes: block.len() });
+    }
+    let blocks: Vec<(usize, Vec<u8>)> = (blocks.into_par_iter())
         .map(|block| (block.len(), lz4_flex::block::compress(&block)))
         .collect();
     let size = blocks.iter().map(|(_, b)| b.len() + 8).sum::<usize>() + header.len() + 40;
@@ -353,7 +367,7 @@ fn encode_bin(header: &Header, state: ExperimentState) -> Vec<u8> {
     out.extend_from_slice(&[0; 8]);
     let crc = crc32fast::hash(&out);
     out.extend_from_slice(&crc.to_le_bytes());
-    out
+    Ok(out)
 }
 
 fn encode_ron(checkpoint: &Borrowed) -> Vec<u8> {

@@ -118,6 +118,12 @@ pub(super) fn prepare(
     out: PathBuf,
     threads: Option<usize>,
 ) -> Result<Job, Error> {
+    if dir.to_str().is_none() {
+        let shown = dir.display();
+        return Err(Error::Usage(format!(
+            "{shown}: a forked run's folder path must be UTF-8"
+        )));
+    }
     let folder = dir.join("checkpoint");
     let kept = checkpoint::list(&folder)?;
     let Some(found) = kept.iter().find(|f| f.step == at) else {

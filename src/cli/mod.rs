@@ -96,7 +96,8 @@ pub enum Task {
     Snapshot {
         /// The scenario file (RON); a sweep's first point is taken.
         scenario: PathBuf,
-        /// Iterations to run first (0: as spawned).
+        /// Steps to run first (0: as spawned); a step is an iteration of every robot that no
+        /// busy caregiver keeps waiting.
         #[arg(long)]
         at: u32,
         /// The repetition.
@@ -159,7 +160,8 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
         Task::Check { scenario } => {
             let source = scenario::read(&scenario)?;
             let points = scenario::plan(&scenario, &source)?;
-            let estimate = run::fits(&points, (&scenario, &source), None, false)?;
+            let checkpointed = scenario::syntax(&scenario, &source)?.checkpoint.is_some();
+            let estimate = run::fits(&points, (&scenario, &source), None, checkpointed)?;
             if let Some(first) = points.first() {
                 show(&describe(&first.setup));
             }
@@ -214,8 +216,16 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
             let dir = out.unwrap_or_else(|| PathBuf::from("runs").join(&name));
             let policy = scenario::syntax(&scenario, &source)?.checkpoint;
             let every = checkpoint_every.or(policy.map(|p| p.every));
+            if every.is_some() && scenario.to_str().is_none() {
+                return Err(Error::Usage(format!(
+                    "{}: a checkpointed run's scenario path must be UTF-8",
+                    scenario.display()
+                )));
+            }
+            // Absolute, so that a resume from another folder finds the scenario's body.
+            let absolute = std::path::absolute(&scenario).unwrap_or_else(|_| scenario.clone());
             let checkpoints = every.map(|every| RunSpec {
-                scenario: scenario.clone(),
+                scenario: absolute,
                 source: source.clone(),
                 seed,
                 reps,
@@ -269,6 +279,17 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
             force,
         } => {
             let threads = threads_of(threads)?;
+            let same = |a: &std::path::Path, b: &std::path::Path| {
+                std::fs::canonicalize(a)
+                    .ok()
+                    .is_some_and(|a| std::fs::canonicalize(b).ok() == Some(a))
+            };
+            if same(&dir, &out) {
+                return Err(Error::Usage(format!(
+                    "--out {}: a fork goes into a folder of its own, not the run it forks",
+                    out.display()
+                )));
+            }
             let job = fork::prepare(&dir, at, &set, out, threads)?;
             run::claim_folder(&job.dir, force)?;
             fork::copy_log(&dir, &job)?;

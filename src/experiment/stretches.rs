@@ -124,6 +124,10 @@ pub fn run_in_stretches<E: std::error::Error + 'static>(
                         point: j.point,
                     });
                 }
+                if j.condition >= setups[j.point].conditions.len() {
+                    let source = RestoreError::NoCondition(j.condition);
+                    return Err(StretchError::Restore { job, source });
+                }
                 plan.push((j.point, j.condition, j.reps.clone()));
             }
             worlds = pool

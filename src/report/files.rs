@@ -60,7 +60,13 @@ impl RunLog {
             .create(bytes == 0)
             .truncate(false)
             .open(&path)
-            .map_err(output_error(&path))?;
+            .map_err(|e| match e.kind() {
+                std::io::ErrorKind::NotFound => Error::Usage(format!(
+                    "{}: missing, but the checkpoint was taken after {bytes} bytes of it: the run folder was changed",
+                    path.display()
+                )),
+                _ => output_error(&path)(e),
+            })?;
         let len = file.metadata().map_err(output_error(&path))?.len();
         if len < bytes {
             return Err(Error::Usage(format!(

@@ -39,8 +39,8 @@ pub const MAX_INPUT_BYTES: u64 = 64 << 20;
 /// endless) of at most [`MAX_INPUT_BYTES`].
 pub fn read_text(path: &Path) -> std::io::Result<String> {
     use std::io::{Error, ErrorKind, Read};
-    let file = std::fs::File::open(path)?;
-    let meta = file.metadata()?;
+    // Looked at before it is opened: opening a named pipe waits for a writer.
+    let meta = std::fs::metadata(path)?;
     if !meta.is_file() {
         return Err(Error::new(ErrorKind::InvalidInput, "not a regular file"));
     }
@@ -52,6 +52,7 @@ pub fn read_text(path: &Path) -> std::io::Result<String> {
         ));
     }
     let mut text = String::new();
+    let file = std::fs::File::open(path)?;
     file.take(MAX_INPUT_BYTES).read_to_string(&mut text)?;
     Ok(text)
 }
