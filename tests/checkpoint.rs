@@ -557,6 +557,11 @@ fn a_fork_refuses_what_cannot_change_and_says_why() {
         "a presence schedule is a list",
     );
     refused("50", "robot.h", "write FIELD=VALUE");
+    refused(
+        "50",
+        "robot.h=0.5",
+        "with robot.h=0.5: h must be at least 1, not 0.5",
+    );
     // Not into the run it forks, even with --force: that would remove what it reads.
     let own = motorlex(&["fork", s(&full), "--at", "50", "--out", s(&full), "--force"]);
     assert_eq!(own.status.code(), Some(2), "{}", text(&own.stderr));

@@ -151,7 +151,12 @@ pub(super) fn prepare(
     }
     let source = ron::ser::to_string_pretty(&scenario, ron::ser::PrettyConfig::default())
         .map_err(|e| Error::Usage(format!("the changed scenario cannot be written: {e}")))?;
-    let mut points = scenario::plan(&spec.scenario, &source)?;
+    // Problems lie in the changed text, not the file: named by the changes, not by place.
+    let changed = |d: crate::error::Diagnostics| {
+        let problems: Vec<String> = d.0.into_iter().map(|l| l.message).collect();
+        Error::Usage(format!("with {}: {}", sets.join(" "), problems.join("; ")))
+    };
+    let mut points = scenario::plan(&spec.scenario, &source).map_err(changed)?;
     run::override_points(&mut points, spec.seed, spec.reps, spec.physics);
     run::fits(&points, (&spec.scenario, &source), threads, true)?;
     // A caregiver carries its condition's presence schedule: the changed one replaces it.
