@@ -69,25 +69,21 @@ fn bytes<T: serde::Serialize>(value: &T) -> u64 {
 /// where every world is held side by side (a run with checkpoints, which also copies the
 /// worlds' state while writing one).
 pub fn estimate(setups: &[Arc<Setup>], workers: u64, all_at_once: bool) -> Estimate {
-    let mut per_world: Vec<u64> = Vec::new();
     let (mut largest, mut results) = (0u64, 0u64);
     for setup in setups {
         let (robot, result) = per_robot(setup);
         largest = largest.max(robot);
         let robots = u64::from(setup.population.robots);
-        let reps = u64::from(setup.reps);
-        let batch = reps.div_ceil(workers * 2).clamp(1, 128);
-        for _ in 0..setup.conditions.len() {
-            for start in (0..reps).step_by(batch as usize) {
-                per_world.push(robots.saturating_mul(batch.min(reps - start)));
-            }
-        }
-        results = results.saturating_add(
-            (robots.saturating_mul(reps))
-                .saturating_mul(setup.conditions.len() as u64)
-                .saturating_mul(result),
-        );
+        let reps = u64::from(setup.reps) * setup.conditions.len() as u64;
+        results = results.saturating_add(robots.saturating_mul(reps).saturating_mul(result));
     }
+    // The worlds as a run deals them out.
+    let mut per_world: Vec<u64> = super::jobs(setups, workers as u32)
+        .into_iter()
+        .map(|(point, _, reps)| {
+            u64::from(setups[point].population.robots).saturating_mul(reps.len() as u64)
+        })
+        .collect();
     per_world.sort_unstable_by(|a, b| b.cmp(a));
     let held = if all_at_once {
         per_world.len()
