@@ -111,6 +111,7 @@ pub struct QTable {
     capacity: usize,
     /// Row-major values; a robot's usual table (a few contexts of ~20 arms) is stored inline,
     /// so walking many robots' tables streams through memory.
+    #[serde(with = "crate::packed")]
     values: SmallVec<[f32; 128]>,
 }
 

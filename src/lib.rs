@@ -30,6 +30,7 @@
 //! - [`checkpoint`]: the whole experiment's state in a file, to resume or fork a run.
 //! - [`report`]: `summary.json`, `curves.csv`, figures and the human summary.
 //! - [`rng`]: per-agent random streams.
+//! - [`packed`]: runs of values packed as bytes in binary formats, a list in text ones.
 //! - [`allocator`]: the programs' memory allocator (mimalloc).
 //! - [`error`]: error types.
 //! - [`cli`]: the command line.
@@ -50,6 +51,7 @@ pub mod lms;
 pub mod lstm;
 pub mod motion;
 pub mod motivation;
+pub mod packed;
 pub mod physics;
 pub mod placement;
 pub mod projection;

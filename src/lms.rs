@@ -24,6 +24,7 @@ pub struct Lms<const N: usize> {
     rate: f32,
     /// Weights, input-major: `weights[i * stride + j]` links input i to output j, so that
     /// one input's contribution to every output is a contiguous run.
+    #[serde(with = "crate::packed")]
     weights: SmallVec<[f32; N]>,
 }
 

@@ -353,12 +353,16 @@ fn checkpoints_that_cannot_be_trusted_are_refused() {
     std::fs::write(&newest, &bytes).unwrap();
     refused(
         &stopped,
-        "checkpoint format version 99, but this motorlex reads version 1",
+        &format!(
+            "checkpoint format version 99, but this motorlex reads version {}",
+            motorlex::checkpoint::FORMAT_VERSION
+        ),
     );
     // Nothing whole left.
     for step in [50, 100, 150] {
         let file = stopped.join(format!("checkpoint/step-{step:010}.bin"));
-        std::fs::write(&file, b"MLXCKPT\0\x01\0\0\0").unwrap();
+        let version = motorlex::checkpoint::FORMAT_VERSION.to_le_bytes();
+        std::fs::write(&file, [&b"MLXCKPT\0"[..], &version].concat()).unwrap();
     }
     refused(&stopped, "no complete checkpoint");
     // No checkpoint at all, and no folder.

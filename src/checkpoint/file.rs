@@ -2,22 +2,27 @@
 //! what is whole.
 //!
 //! The binary layout: `MLXCKPT\0`, the format version (u32 LE), the header's length (u64 LE)
-//! and the header (postcard), then the state in LZ4 blocks, each as its size, its compressed
-//! size (u32 LE each) and its bytes, then two zero sizes, then a CRC-32 of everything before
-//! it (u32 LE). The first block is the state without its worlds' robots, needs and objects
-//! (postcard), with how many blocks of each follow per world; then, world by world, the
-//! robots, the needs and the objects, [`PER_BLOCK`] to a block (postcard lists). Blocks are
-//! encoded and compressed side by side, which a single postcard stream would not allow.
+//! and the header (postcard), then the state in blocks, each as its length (u32 LE) and its
+//! bytes, then a zero length, then a CRC-32 of everything before it (u32 LE). The first block
+//! is the state's outline (postcard): its worlds, each with its results if it has ended, or
+//! its clock, its caregivers and how many blocks of robots, needs and objects follow for it;
+//! then, world by world, its robots, needs and objects, [`PER_BLOCK`] to a block (postcard
+//! lists). Blocks are encoded side by side, straight from the worlds, which a single postcard
+//! stream would not allow. They are not compressed: LZ4 halves them, but costs three times
+//! what encoding them does, on cores that the run needs (see `docs/performance.md`).
 //! The RON layout: the checkpoint as RON text, then a line `// crc32 XXXXXXXX` over the
 //! text before it.
 
 use super::{Checkpoint, FORMAT_VERSION, Format, Header, Keep};
-use crate::experiment::{ExperimentState, Progress};
-use crate::world::{NeedState, ObjectState, RobotState};
+use crate::experiment::{
+    ExperimentState, JobState, Progress, ProgressView, StateView, WorldResults,
+};
+use crate::world::{CaregiverState, Clock, NeedState, ObjectState, RobotState, WorldState};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::fs::{self, File};
 use std::io::Write;
+use std::ops::Range;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
@@ -26,7 +31,7 @@ const MAGIC: &[u8; 8] = b"MLXCKPT\0";
 /// Robots, needs or objects in one block.
 const PER_BLOCK: usize = 2048;
 
-/// Most bytes a block may claim to decompress to: far above what [`PER_BLOCK`] robots take.
+/// Most bytes in a block: far above what [`PER_BLOCK`] robots take.
 const MOST_BLOCK_BYTES: usize = 1 << 30;
 
 /// The comment that ends a RON checkpoint.
@@ -188,18 +193,20 @@ pub fn latest(dir: &Path) -> Result<(PathBuf, Checkpoint, Vec<String>), Checkpoi
 #[derive(Serialize)]
 struct Borrowed<'a> {
     header: &'a Header,
-    state: &'a ExperimentState,
+    state: &'a StateView<'a>,
 }
 
 /// Writes checkpoints into a folder, atomically: each to a temporary file, synced, then
 /// renamed; with [`Keep::Last`] the earlier ones are removed only then. A checkpoint is
-/// encoded at once and written to disk while the run goes on; the next one, or
-/// [`Writer::finish`], waits for it and reports its failure.
+/// encoded (its blocks side by side) and handed to the system at once; it is synced to disk
+/// while the run goes on, and the next one, or [`Writer::finish`], waits for that and reports
+/// its failure. The blocks of a checkpoint are kept, for the next one to encode into.
 pub struct Writer {
     dir: PathBuf,
     format: Format,
     keep: Keep,
-    pending: Option<std::thread::JoinHandle<Result<PathBuf, CheckpointError>>>,
+    pending: Option<std::thread::JoinHandle<Result<Vec<Vec<u8>>, CheckpointError>>>,
+    spare: Vec<Vec<u8>>,
 }
 
 impl Writer {
@@ -210,15 +217,12 @@ impl Writer {
             format,
             keep,
             pending: None,
+            spare: Vec::new(),
         }
     }
 
     /// Writes the checkpoint of `state` with `header`, once the one before is on disk.
-    pub fn write(
-        &mut self,
-        header: &Header,
-        state: ExperimentState,
-    ) -> Result<(), CheckpointError> {
+    pub fn write(&mut self, header: &Header, state: &StateView) -> Result<(), CheckpointError> {
         self.finish()?;
         let dir = &self.dir;
         fs::create_dir_all(dir).map_err(io(dir))?;
@@ -227,20 +231,21 @@ impl Writer {
         // The temporary file stands from before the encoding to the rename: a run stopped
         // in between leaves only it, which reading never takes for a checkpoint.
         let file = File::create(&temporary).map_err(io(&temporary))?;
-        let bytes = match self.format {
-            Format::Bin => encode_bin(header, state),
-            Format::Ron => Ok(encode_ron(&Borrowed {
-                header,
-                state: &state,
-            })),
+        let pieces = match self.format {
+            Format::Bin => encode_bin(header, state, std::mem::take(&mut self.spare)),
+            Format::Ron => Ok(vec![encode_ron(&Borrowed { header, state })]),
         };
-        let bytes = bytes.inspect_err(|_| {
+        let written = pieces.and_then(|pieces| {
+            write_pieces(&file, &pieces).map_err(io(&temporary))?;
+            Ok(pieces)
+        });
+        let pieces = written.inspect_err(|_| {
             let _ = fs::remove_file(&temporary);
         })?;
         let (dir, keep) = (dir.clone(), self.keep);
         self.pending = Some(std::thread::spawn(move || {
-            put(&dir, file, &bytes, (&temporary, &final_path), keep)?;
-            Ok(final_path)
+            settle(&dir, file, (&temporary, &final_path), keep)?;
+            Ok(pieces)
         }));
         Ok(())
     }
@@ -249,28 +254,37 @@ impl Writer {
     pub fn finish(&mut self) -> Result<(), CheckpointError> {
         match self.pending.take().map(std::thread::JoinHandle::join) {
             None => Ok(()),
-            Some(Ok(written)) => written.map(drop),
+            Some(Ok(written)) => {
+                if self.format == Format::Bin {
+                    // The blocks, less the file's opening piece.
+                    self.spare = written?.into_iter().skip(1).collect();
+                }
+                Ok(())
+            }
             Some(Err(panic)) => std::panic::resume_unwind(panic),
         }
     }
 }
 
-/// Writes `bytes` into `file` at `temporary`, syncs it, renames it to `final_path` and syncs
-/// the folder; then removes the earlier checkpoints (with [`Keep::Last`]) and temporary
-/// files left by a run killed while writing.
-fn put(
+/// Writes `pieces` one after another into `file`. (One at a time: the system takes a
+/// file's writes one at a time anyway.)
+fn write_pieces(mut file: &File, pieces: &[Vec<u8>]) -> std::io::Result<()> {
+    pieces.iter().try_for_each(|piece| file.write_all(piece))
+}
+
+/// Syncs `file` at `temporary`, renames it to `final_path` and syncs the folder; then
+/// removes the earlier checkpoints (with [`Keep::Last`]) and temporary files left by a run
+/// killed while writing.
+fn settle(
     dir: &Path,
-    mut file: File,
-    bytes: &[u8],
+    file: File,
     (temporary, final_path): (&Path, &Path),
     keep: Keep,
 ) -> Result<(), CheckpointError> {
-    file.write_all(bytes)
-        .and_then(|()| file.sync_all())
-        .map_err(|e| {
-            let _ = fs::remove_file(temporary);
-            io(temporary)(e)
-        })?;
+    file.sync_all().map_err(|e| {
+        let _ = fs::remove_file(temporary);
+        io(temporary)(e)
+    })?;
     drop(file);
     fs::rename(temporary, final_path).map_err(io(final_path))?;
     File::open(dir)
@@ -293,81 +307,145 @@ fn put(
     Ok(())
 }
 
-/// Blocks of robots, needs and objects that follow the first block, per world.
-type Counts = Vec<[u32; 3]>;
+/// A state's outline, the first block: its worlds without their robots, needs and objects,
+/// which follow in blocks. Written borrowed (`R`, `C` references) and read owned.
+#[derive(Serialize, Deserialize)]
+struct Outline<R, C> {
+    step: u64,
+    jobs: Vec<JobOutline<R, C>>,
+}
 
-/// The state as blocks: the state without its worlds' robots, needs and objects, with
-/// their block counts; then those, world by world, each block postcard-encoded.
-fn blocks_of(mut state: ExperimentState) -> Vec<Vec<u8>> {
-    let mut counts: Counts = Vec::with_capacity(state.jobs.len());
-    let mut bulk = Vec::new();
-    for job in &mut state.jobs {
-        let Progress::Running(world) = &mut job.progress else {
-            counts.push([0; 3]);
-            continue;
-        };
-        let taken = (
-            std::mem::take(&mut world.robots),
-            std::mem::take(&mut world.needs),
-            std::mem::take(&mut world.objects),
-        );
-        let blocks = |n: usize| n.div_ceil(PER_BLOCK) as u32;
-        counts.push([
-            blocks(taken.0.len()),
-            blocks(taken.1.len()),
-            blocks(taken.2.len()),
-        ]);
-        bulk.push(taken);
-    }
+/// One world of an outline.
+#[derive(Serialize, Deserialize)]
+struct JobOutline<R, C> {
+    point: usize,
+    condition: usize,
+    reps: Range<u32>,
+    part: Part<R, C>,
+}
+
+/// Where one world of an outline stands.
+#[derive(Serialize, Deserialize)]
+enum Part<R, C> {
+    /// Running: its clock, its caregivers, and the blocks of robots, needs and objects that
+    /// follow for it.
+    Running {
+        clock: Clock,
+        caregivers: C,
+        blocks: [u32; 3],
+    },
+    /// Ended: its results.
+    Done(R),
+}
+
+/// The blocks of `state`, each as its length and its bytes: its outline, then its worlds'
+/// robots, needs and objects, postcard-encoded side by side, into the buffers of `spare`
+/// while they last.
+fn blocks_of(state: &StateView, spare: Vec<Vec<u8>>) -> Vec<Vec<u8>> {
     /// A block's worth of one world's robots, needs or objects.
     enum Piece<'a> {
-        Robots(&'a [RobotState]),
+        Robots(crate::world::RobotSlice<'a>),
         Needs(&'a [NeedState]),
         Objects(&'a [ObjectState]),
     }
+    let blocks = |n: usize| n.div_ceil(PER_BLOCK) as u32;
     let mut pieces = Vec::new();
-    for (robots, needs, objects) in &bulk {
-        pieces.extend(robots.chunks(PER_BLOCK).map(Piece::Robots));
-        pieces.extend(needs.chunks(PER_BLOCK).map(Piece::Needs));
-        pieces.extend(objects.chunks(PER_BLOCK).map(Piece::Objects));
+    let mut jobs = Vec::with_capacity(state.jobs.len());
+    for job in &state.jobs {
+        let part = match &job.progress {
+            ProgressView::Done(results) => Part::Done(*results),
+            ProgressView::Running(world) => {
+                pieces.extend(world.robots.chunks(PER_BLOCK).map(Piece::Robots));
+                pieces.extend(world.needs.chunks(PER_BLOCK).map(Piece::Needs));
+                pieces.extend(world.objects.chunks(PER_BLOCK).map(Piece::Objects));
+                Part::Running {
+                    clock: world.clock,
+                    caregivers: world.caregivers.as_slice(),
+                    blocks: [
+                        blocks(world.robots.len()),
+                        blocks(world.needs.len()),
+                        blocks(world.objects.len()),
+                    ],
+                }
+            }
+        };
+        jobs.push(JobOutline {
+            point: job.point,
+            condition: job.condition,
+            reps: job.reps.clone(),
+            part,
+        });
     }
-    let first = postcard::to_allocvec(&(&state, &counts));
-    let mut blocks = vec![first.expect("a state always serializes")];
-    blocks.par_extend(pieces.into_par_iter().map(|piece| {
-        match piece {
-            Piece::Robots(r) => postcard::to_allocvec(r),
-            Piece::Needs(n) => postcard::to_allocvec(n),
-            Piece::Objects(o) => postcard::to_allocvec(o),
+    let outline = Outline {
+        step: state.step,
+        jobs,
+    };
+    // Block i goes into the buffer that held block i last time, with room for it to have
+    // grown by a quarter (histories lengthen), so that encoding seldom reallocates; one
+    // without is replaced by one with room to grow by half.
+    let mut buffers = spare.into_iter().map(|mut buffer| {
+        if buffer.capacity() < buffer.len() + buffer.len() / 4 {
+            return Vec::with_capacity(buffer.len() + buffer.len() / 2);
         }
-        .expect("a state always serializes")
+        buffer.clear();
+        buffer
+    });
+    let mut buffer = || {
+        let mut buffer = buffers.next().unwrap_or_default();
+        buffer.extend_from_slice(&[0; 4]);
+        buffer
+    };
+    let framed = |encoded: postcard::Result<Vec<u8>>| {
+        let mut block = encoded.expect("a state always serializes");
+        let length = u32::try_from(block.len() - 4).unwrap_or(u32::MAX);
+        block[..4].copy_from_slice(&length.to_le_bytes());
+        block
+    };
+    let first = framed(postcard::to_extend(&outline, buffer()));
+    let buffers: Vec<Vec<u8>> = pieces.iter().map(|_| buffer()).collect();
+    let mut blocks = vec![first];
+    blocks.par_extend(pieces.into_par_iter().zip(buffers).map(|(piece, buffer)| {
+        framed(match piece {
+            Piece::Robots(r) => postcard::to_extend(&r, buffer),
+            Piece::Needs(n) => postcard::to_extend(n, buffer),
+            Piece::Objects(o) => postcard::to_extend(o, buffer),
+        })
     }));
     blocks
 }
 
-fn encode_bin(header: &Header, state: ExperimentState) -> Result<Vec<u8>, CheckpointError> {
+/// The binary checkpoint of `state` with `header`, as the pieces of the file in order: its
+/// opening (up to the header), its blocks, the closing zero length and the CRC.
+fn encode_bin(
+    header: &Header,
+    state: &StateView,
+    spare: Vec<Vec<u8>>,
+) -> Result<Vec<Vec<u8>>, CheckpointError> {
     let header = postcard::to_allocvec(header).expect("a header always serializes");
-    let blocks = blocks_of(state);
-    if let Some(block) = blocks.iter().find(|b| b.len() > MOST_BLOCK_BYTES) {
-        return Err(CheckpointError::TooLarge { bytes: block.len() });
+    let mut opening = Vec::with_capacity(MAGIC.len() + 12 + header.len());
+    opening.extend_from_slice(MAGIC);
+    opening.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+    opening.extend_from_slice(&(header.len() as u64).to_le_bytes());
+    opening.extend_from_slice(&header);
+    let mut pieces = vec![opening];
+    pieces.extend(blocks_of(state, spare));
+    if let Some(block) = pieces[1..].iter().find(|b| b.len() - 4 > MOST_BLOCK_BYTES) {
+        return Err(CheckpointError::TooLarge {
+            bytes: block.len() - 4,
+        });
     }
-    let blocks: Vec<(usize, Vec<u8>)> = (blocks.into_par_iter())
-        .map(|block| (block.len(), lz4_flex::block::compress(&block)))
+    pieces.push(vec![0; 4]);
+    let sums: Vec<crc32fast::Hasher> = (pieces.par_iter())
+        .map(|piece| {
+            let mut sum = crc32fast::Hasher::new();
+            sum.update(piece);
+            sum
+        })
         .collect();
-    let size = blocks.iter().map(|(_, b)| b.len() + 8).sum::<usize>() + header.len() + 40;
-    let mut out = Vec::with_capacity(size);
-    out.extend_from_slice(MAGIC);
-    out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
-    out.extend_from_slice(&(header.len() as u64).to_le_bytes());
-    out.extend_from_slice(&header);
-    for (raw, block) in &blocks {
-        out.extend_from_slice(&(*raw as u32).to_le_bytes());
-        out.extend_from_slice(&(block.len() as u32).to_le_bytes());
-        out.extend_from_slice(block);
-    }
-    out.extend_from_slice(&[0; 8]);
-    let crc = crc32fast::hash(&out);
-    out.extend_from_slice(&crc.to_le_bytes());
-    Ok(out)
+    let mut crc = crc32fast::Hasher::new();
+    sums.iter().for_each(|sum| crc.combine(sum));
+    pieces.push(crc.finalize().to_le_bytes().to_vec());
+    Ok(pieces)
 }
 
 fn encode_ron(checkpoint: &Borrowed) -> Vec<u8> {
@@ -439,65 +517,78 @@ fn decode_bin(path: &Path, bytes: &[u8]) -> Result<Checkpoint, CheckpointError> 
         .ok_or_else(cut)?;
     let header: Header = postcard::from_bytes(header)
         .map_err(|e| damaged(path, format!("its header does not decode: {e}")))?;
-    let mut blocks: Vec<(usize, &[u8])> = Vec::new();
+    let mut blocks: Vec<&[u8]> = Vec::new();
     loop {
-        let raw = u32_of(take(&mut rest, 4).ok_or_else(cut)?) as usize;
-        let size = u32_of(take(&mut rest, 4).ok_or_else(cut)?) as usize;
-        if raw == 0 && size == 0 {
+        let length = u32_of(take(&mut rest, 4).ok_or_else(cut)?) as usize;
+        if length == 0 {
             break;
         }
-        let block = take(&mut rest, size);
-        blocks.push((
-            raw,
-            block.filter(|_| raw <= MOST_BLOCK_BYTES).ok_or_else(cut)?,
-        ));
+        blocks.push(take(&mut rest, length).ok_or_else(cut)?);
     }
-    let blocks: Vec<Vec<u8>> = blocks
-        .into_par_iter()
-        .map(|(raw, block)| lz4_flex::block::decompress(block, raw))
-        .collect::<Result<_, _>>()
-        .map_err(|e| damaged(path, format!("a block does not decompress: {e}")))?;
+    if !rest.is_empty() {
+        return Err(damaged(path, "it has bytes after its last block"));
+    }
     let state =
         assemble(&blocks).map_err(|e| damaged(path, format!("its state does not decode: {e}")))?;
     Ok(Checkpoint { header, state })
 }
 
 /// The state from its blocks, as [`blocks_of`] made them.
-fn assemble(blocks: &[Vec<u8>]) -> Result<ExperimentState, String> {
+fn assemble(blocks: &[&[u8]]) -> Result<ExperimentState, String> {
     let (first, rest) = blocks.split_first().ok_or("it has no blocks")?;
-    let (mut state, counts): (ExperimentState, Counts) =
+    let outline: Outline<WorldResults, Vec<CaregiverState>> =
         postcard::from_bytes(first).map_err(|e| e.to_string())?;
-    if counts.len() != state.jobs.len() {
-        return Err("its block counts do not match its worlds".into());
-    }
     let mut rest = rest.iter();
-    let mut next = |n: u32| -> Result<Vec<&Vec<u8>>, String> {
+    let mut next = |n: u32| -> Result<Vec<&[u8]>, String> {
         (0..n)
-            .map(|_| rest.next().ok_or_else(|| "blocks are missing".to_owned()))
+            .map(|_| {
+                rest.next()
+                    .copied()
+                    .ok_or_else(|| "blocks are missing".to_owned())
+            })
             .collect()
     };
-    fn decode<T: serde::de::DeserializeOwned + Send>(
-        blocks: Vec<&Vec<u8>>,
-    ) -> Result<Vec<T>, String> {
+    fn decode<T: serde::de::DeserializeOwned + Send>(blocks: Vec<&[u8]>) -> Result<Vec<T>, String> {
         let parts: Vec<Vec<T>> = blocks
             .into_par_iter()
-            .map(|b| postcard::from_bytes(b))
+            .map(postcard::from_bytes)
             .collect::<Result<_, _>>()
             .map_err(|e| e.to_string())?;
         Ok(parts.into_iter().flatten().collect())
     }
-    for (job, [robots, needs, objects]) in state.jobs.iter_mut().zip(counts) {
-        let (r, n, o) = (next(robots)?, next(needs)?, next(objects)?);
-        if let Progress::Running(world) = &mut job.progress {
-            world.robots = decode(r)?;
-            world.needs = decode(n)?;
-            world.objects = decode(o)?;
-        }
+    let mut jobs = Vec::with_capacity(outline.jobs.len());
+    for job in outline.jobs {
+        let progress = match job.part {
+            Part::Done(results) => Progress::Done(results),
+            Part::Running {
+                clock,
+                caregivers,
+                blocks: [robots, needs, objects],
+            } => {
+                let (r, n, o) = (next(robots)?, next(needs)?, next(objects)?);
+                Progress::Running(WorldState {
+                    clock,
+                    robots: decode::<RobotState>(r)?,
+                    needs: decode(n)?,
+                    objects: decode(o)?,
+                    caregivers,
+                })
+            }
+        };
+        jobs.push(JobState {
+            point: job.point,
+            condition: job.condition,
+            reps: job.reps,
+            progress,
+        });
     }
     if next(1).is_ok() {
         return Err("it has blocks left over".into());
     }
-    Ok(state)
+    Ok(ExperimentState {
+        step: outline.step,
+        jobs,
+    })
 }
 
 /// The version of a RON checkpoint, read before the rest.

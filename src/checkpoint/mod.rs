@@ -4,9 +4,8 @@
 //! A checkpoint holds a [`Header`] (format version, motorlex version, a hash of the compiled
 //! scenario, what the run was asked, the step) and the [`ExperimentState`]: every world of
 //! every point and condition, random streams included, or a world's results once it has
-//! ended. Two encodings: [`Format::Bin`] (postcard, compressed with LZ4, with a CRC-32 over
-//! the file) and [`Format::Ron`] (RON text for reading by eye, with the same CRC in a last
-//! comment line).
+//! ended. Two encodings: [`Format::Bin`] (postcard, with a CRC-32 over the file) and
+//! [`Format::Ron`] (RON text for reading by eye, with the same CRC in a last comment line).
 
 mod file;
 
@@ -19,13 +18,13 @@ use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
 /// The version of the checkpoint format; a checkpoint of another version is refused.
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 
 /// How a checkpoint is encoded.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum Format {
-    /// postcard, LZ4-compressed: small and fast.
+    /// postcard: compact and fast.
     #[default]
     Bin,
     /// RON text, for reading by eye.

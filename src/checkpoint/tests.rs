@@ -1,70 +1,96 @@
 //! Checkpoint files read back as written, in both encodings; damage of any kind is found.
 
 use super::*;
-use crate::experiment::{Batch, JobState, Progress, run_batch};
+use crate::experiment::{
+    Batch, JobView, Progress, ProgressView, StateView, WorldResults, run_batch,
+};
 use crate::scenario;
 use proptest::prelude::*;
 use std::path::Path;
 use std::sync::{Arc, OnceLock};
 
+fn ron_text(value: &impl serde::Serialize) -> String {
+    ron::ser::to_string_pretty(value, ron::ser::PrettyConfig::default()).unwrap()
+}
+
 /// An experiment of two worlds of paper_motor: one of 2,100 robots at step 40 (more robots,
 /// needs and objects than fit in one block), one of two repetitions ended; and the header
 /// that goes with it.
-fn state() -> &'static (Header, ExperimentState) {
-    static STATE: OnceLock<(Header, ExperimentState)> = OnceLock::new();
-    STATE.get_or_init(|| {
-        let path = Path::new("scenarios/paper_motor.ron");
-        let src = std::fs::read_to_string(path).unwrap();
-        let crowd = src.replace(
-            "population: Population(robots: 1, caregivers: 1),",
-            "population: Population(robots: 2100, caregivers: 210),",
-        );
-        let setup = Arc::new(scenario::parse(path, &crowd).unwrap());
-        let mut running = Batch::new(setup.clone(), 0, 0..1);
-        running.advance(40, &|_| ());
-        let small = Arc::new(scenario::parse(path, &src).unwrap());
+struct Fixture {
+    header: Header,
+    running: Batch,
+    ended: WorldResults,
+}
+
+fn fixture() -> Fixture {
+    let path = Path::new("scenarios/paper_motor.ron");
+    let src = std::fs::read_to_string(path).unwrap();
+    let crowd = src.replace(
+        "population: Population(robots: 1, caregivers: 1),",
+        "population: Population(robots: 2100, caregivers: 210),",
+    );
+    let setup = Arc::new(scenario::parse(path, &crowd).unwrap());
+    let mut running = Batch::new(setup.clone(), 0, 0..1);
+    running.advance(40, &|_| ());
+    let small = Arc::new(scenario::parse(path, &src).unwrap());
+    let header = Header {
+        format: FORMAT_VERSION,
+        motorlex: "test".into(),
+        scenario_hash: scenario_hash(&[setup]),
+        run: RunSpec {
+            scenario: path.to_owned(),
+            source: crowd,
+            seed: None,
+            reps: Some(1),
+            physics: None,
+            every: 40,
+            keep: Keep::Last,
+            format: Format::Bin,
+            origin: None,
+        },
+        step: 40,
+        log_bytes: 123,
+    };
+    Fixture {
+        header,
+        running,
+        ended: run_batch(&small, 0, 1..3, &|_| ()),
+    }
+}
+
+impl Fixture {
+    /// The experiment's state, borrowed.
+    fn view(&mut self) -> StateView<'_> {
         let jobs = vec![
-            JobState {
+            JobView {
                 point: 0,
                 condition: 0,
                 reps: 0..1,
-                progress: Progress::Running(running.snapshot()),
+                progress: ProgressView::Running(Box::new(self.running.view())),
             },
-            JobState {
+            JobView {
                 point: 0,
                 condition: 0,
                 reps: 1..3,
-                progress: Progress::Done(run_batch(&small, 0, 1..3, &|_| ())),
+                progress: ProgressView::Done(&self.ended),
             },
         ];
-        let header = Header {
-            format: FORMAT_VERSION,
-            motorlex: "test".into(),
-            scenario_hash: scenario_hash(&[setup]),
-            run: RunSpec {
-                scenario: path.to_owned(),
-                source: crowd,
-                seed: None,
-                reps: Some(1),
-                physics: None,
-                every: 40,
-                keep: Keep::Last,
-                format: Format::Bin,
-                origin: None,
-            },
-            step: 40,
-            log_bytes: 123,
-        };
-        (header, ExperimentState { step: 40, jobs })
-    })
+        StateView { step: 40, jobs }
+    }
+
+    /// The experiment's state, copied out.
+    fn state(&mut self) -> ExperimentState {
+        self.view().to_state()
+    }
 }
 
 /// The bytes of the test state's checkpoint in `format`, as written to disk.
 fn written(format: Format) -> Vec<u8> {
     let dir = tempfile::tempdir().unwrap();
-    let (header, state) = state();
+    let mut fixture = fixture();
     let mut writer = Writer::new(dir.path().to_owned(), format, Keep::Last);
-    writer.write(header, state.clone()).unwrap();
+    let header = fixture.header.clone();
+    writer.write(&header, &fixture.view()).unwrap();
     writer.finish().unwrap();
     let found = list(dir.path()).unwrap();
     assert_eq!(found.len(), 1);
@@ -85,8 +111,21 @@ fn read_bytes(bytes: &[u8]) -> Result<Checkpoint, CheckpointError> {
 }
 
 #[test]
+fn a_borrowed_state_serializes_as_its_copy() {
+    let mut fixture = fixture();
+    let state = fixture.state();
+    let view = fixture.view();
+    assert_eq!(
+        postcard::to_allocvec(&view).unwrap(),
+        postcard::to_allocvec(&state).unwrap()
+    );
+    assert_eq!(ron_text(&view), ron_text(&state));
+}
+
+#[test]
 fn both_encodings_read_back_what_was_written() {
-    let (header, state) = state();
+    let mut fixture = fixture();
+    let (header, state) = (fixture.header.clone(), fixture.state());
     let running = match &state.jobs[0].progress {
         Progress::Running(world) => world,
         Progress::Done(_) => unreachable!(),
@@ -97,9 +136,9 @@ fn both_encodings_read_back_what_was_written() {
     );
     for format in [Format::Bin, Format::Ron] {
         let back = read_bytes(&written(format)).unwrap();
-        assert_eq!(back.header, *header, "{format:?}");
+        assert_eq!(back.header, header, "{format:?}");
         assert!(
-            back.state == *state,
+            back.state == state,
             "{format:?}: the state reads back unchanged"
         );
     }
@@ -111,16 +150,17 @@ fn both_encodings_read_back_what_was_written() {
 
 #[test]
 fn a_later_checkpoint_replaces_the_one_before_only_with_keep_last() {
-    let (header, state) = state();
+    let mut fixture = fixture();
+    let header = fixture.header.clone();
     for (keep, kept) in [(Keep::Last, vec![50]), (Keep::All, vec![40, 50])] {
         let dir = tempfile::tempdir().unwrap();
         let mut writer = Writer::new(dir.path().to_owned(), Format::Bin, keep);
-        writer.write(header, state.clone()).unwrap();
+        writer.write(&header, &fixture.view()).unwrap();
         let later = Header {
             step: 50,
             ..header.clone()
         };
-        writer.write(&later, state.clone()).unwrap();
+        writer.write(&later, &fixture.view()).unwrap();
         writer.finish().unwrap();
         let steps: Vec<u64> = list(dir.path()).unwrap().iter().map(|f| f.step).collect();
         assert_eq!(steps, kept, "{keep:?}");

@@ -8,7 +8,7 @@ use crate::checkpoint::{
 };
 use crate::error::{Diagnostics, Error, Located};
 use crate::experiment::{
-    self, ExperimentState, Progress as Stage, StretchError, Stretches, memory,
+    self, ExperimentState, Progress as Stage, StateView, StretchError, Stretches, memory,
 };
 use crate::physics::Physics;
 use crate::report::{
@@ -205,7 +205,7 @@ pub(super) fn execute(job: Job) -> Result<(), Error> {
         Some(spec) => {
             let mut writer = Writer::new(dir.join("checkpoint"), spec.format, spec.keep);
             let scenario_hash = checkpoint::scenario_hash(&setups);
-            let mut save = |state: ExperimentState| -> Result<(), Error> {
+            let mut save = |state: &StateView| -> Result<(), Error> {
                 let header = Header {
                     format: FORMAT_VERSION,
                     motorlex: env!("CARGO_PKG_VERSION").to_owned(),

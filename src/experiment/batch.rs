@@ -4,7 +4,7 @@
 use super::{WorldResults, collect};
 use crate::scenario::Setup;
 use crate::systems;
-use crate::world::{self, Clock, RestoreError, RobotId, Threading, Turns, WorldState};
+use crate::world::{self, Clock, RestoreError, RobotId, Threading, Turns, WorldState, WorldView};
 use bevy_ecs::prelude::*;
 use bevy_ecs::schedule::Schedule;
 use std::ops::Range;
@@ -104,6 +104,11 @@ impl Batch {
     /// The world's state now.
     pub fn snapshot(&mut self) -> WorldState {
         world::snapshot(&mut self.world)
+    }
+
+    /// The world's state now, borrowed from it.
+    pub fn view(&mut self) -> WorldView<'_> {
+        world::view(&mut self.world)
     }
 
     /// Runs the test phase where the scenario has a verb model, and collects the results.

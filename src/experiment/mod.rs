@@ -25,7 +25,8 @@ mod stretches;
 
 pub use batch::{Batch, PARALLEL_ROBOTS};
 pub use stretches::{
-    ExperimentState, JobState, Progress, StretchError, Stretches, run_in_stretches,
+    ExperimentState, JobState, JobView, Progress, ProgressView, StateView, StretchError, Stretches,
+    run_in_stretches,
 };
 
 /// Most repetitions in one world.

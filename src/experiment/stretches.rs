@@ -7,7 +7,7 @@
 
 use super::{Batch, Finished, WorldResults, gather, jobs, pool};
 use crate::scenario::Setup;
-use crate::world::{RestoreError, WorldState};
+use crate::world::{RestoreError, WorldState, WorldView};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::ops::Range;
@@ -44,6 +44,55 @@ pub struct ExperimentState {
     pub step: u64,
     /// Every world.
     pub jobs: Vec<JobState>,
+}
+
+/// An experiment between two stretches, borrowed from its worlds: it serializes exactly as
+/// the [`ExperimentState`] it would copy into.
+#[derive(Serialize)]
+#[allow(missing_docs)]
+pub struct StateView<'a> {
+    pub step: u64,
+    pub jobs: Vec<JobView<'a>>,
+}
+
+/// One world of an experiment, borrowed: serializes as a [`JobState`].
+#[derive(Serialize)]
+#[allow(missing_docs)]
+pub struct JobView<'a> {
+    pub point: usize,
+    pub condition: usize,
+    pub reps: Range<u32>,
+    pub progress: ProgressView<'a>,
+}
+
+/// Where one world stands, borrowed: serializes as a [`Progress`].
+#[derive(Serialize)]
+pub enum ProgressView<'a> {
+    /// Still running: its whole state.
+    Running(Box<WorldView<'a>>),
+    /// Ended, test phase included: its results.
+    Done(&'a WorldResults),
+}
+
+impl StateView<'_> {
+    /// The state copied out.
+    pub fn to_state(self) -> ExperimentState {
+        let jobs = (self.jobs.into_par_iter())
+            .map(|job| JobState {
+                point: job.point,
+                condition: job.condition,
+                reps: job.reps,
+                progress: match job.progress {
+                    ProgressView::Running(world) => Progress::Running(world.to_state()),
+                    ProgressView::Done(results) => Progress::Done(results.clone()),
+                },
+            })
+            .collect();
+        ExperimentState {
+            step: self.step,
+            jobs,
+        }
+    }
 }
 
 /// Why an experiment run in stretches stopped.
@@ -84,7 +133,7 @@ pub struct Stretches<'a, E> {
     /// Steps in a stretch, at least 1.
     pub every: u64,
     /// Hears the experiment's state after every stretch but the last.
-    pub save: &'a mut dyn FnMut(ExperimentState) -> Result<(), E>,
+    pub save: &'a mut dyn FnMut(&StateView) -> Result<(), E>,
 }
 
 /// Runs every condition of every point as [`super::run_points`] does, in stretches of
@@ -181,8 +230,8 @@ pub fn run_in_stretches<E: std::error::Error + 'static>(
         }
         step = until;
         if worlds.iter().any(|w| matches!(w, Job::Running(_))) {
-            let state = pool.install(|| state_of(step, &plan, &mut worlds));
-            (stretches.save)(state).map_err(StretchError::Save)?;
+            let state = pool.install(|| view_of(step, &plan, &mut worlds));
+            (stretches.save)(&state).map_err(StretchError::Save)?;
         }
     }
     let batches = plan
@@ -195,18 +244,22 @@ pub fn run_in_stretches<E: std::error::Error + 'static>(
     Ok(gather(setups, batches))
 }
 
-/// The experiment's state: every world's, taken side by side.
-fn state_of(step: u64, plan: &[(usize, usize, Range<u32>)], worlds: &mut [Job]) -> ExperimentState {
+/// The experiment's state, borrowed from its worlds, taken side by side.
+fn view_of<'a>(
+    step: u64,
+    plan: &[(usize, usize, Range<u32>)],
+    worlds: &'a mut [Job],
+) -> StateView<'a> {
     let jobs = (plan.par_iter().zip(worlds.par_iter_mut()))
-        .map(|((point, condition, reps), world)| JobState {
+        .map(|((point, condition, reps), world)| JobView {
             point: *point,
             condition: *condition,
             reps: reps.clone(),
             progress: match world {
-                Job::Running(batch) => Progress::Running(batch.snapshot()),
-                Job::Done(results) => Progress::Done(results.clone()),
+                Job::Running(batch) => ProgressView::Running(Box::new(batch.view())),
+                Job::Done(results) => ProgressView::Done(results),
             },
         })
         .collect();
-    ExperimentState { step, jobs }
+    StateView { step, jobs }
 }

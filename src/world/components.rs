@@ -268,6 +268,24 @@ impl Step {
     }
 }
 
+impl crate::packed::Pack for Step {
+    const SIZE: usize = 2;
+
+    fn pack(&self, out: &mut [u8]) {
+        out.copy_from_slice(&[self.need, u8::from(self.satisfied)]);
+    }
+
+    fn unpack(bytes: &[u8]) -> Option<Self> {
+        match *bytes {
+            [need, satisfied @ (0 | 1)] => Some(Step {
+                need,
+                satisfied: satisfied == 1,
+            }),
+            _ => None,
+        }
+    }
+}
+
 /// The turns the robot has had: iterations in which it acted and was not left waiting. A
 /// robot has `iterations` turns, then idles.
 #[derive(Component, Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -279,7 +297,7 @@ pub struct Waits(pub u32);
 
 /// The robot's iterations so far.
 #[derive(Component, Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct History(pub Vec<Step>);
+pub struct History(#[serde(with = "crate::packed")] pub Vec<Step>);
 
 /// An object's name.
 #[derive(Component, Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]

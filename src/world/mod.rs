@@ -10,6 +10,9 @@ mod spawn;
 
 pub use components::*;
 pub use restore::{RestoreError, restore};
-pub use robot::{RobotState, spawn_robot};
-pub use snapshot::{CaregiverState, NeedState, ObjectState, WorldState, snapshot};
+pub use robot::{RobotState, RobotStateRef, spawn_robot};
+pub use snapshot::{
+    CaregiverState, NeedState, ObjectState, RobotSlice, Robots, WorldState, WorldView, snapshot,
+    view,
+};
 pub use spawn::{attended_by, new_world, reserve_histories, spawn_rep};

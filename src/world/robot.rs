@@ -3,12 +3,13 @@
 
 use super::components::*;
 use bevy_ecs::prelude::*;
-use bevy_ecs::world::EntityRef;
+use bevy_ecs::query::QueryItem;
 use serde::{Deserialize, Serialize};
 
 /// A robot entity and all its components. Spawned as a bundle (see [`spawn_robot`]) and read
-/// back by name ([`RobotState::read`]); a component added here is spawned, snapshotted and
-/// restored alike. Its [`Needs`] follow from its need entities' [`NeedOf`] links; its
+/// back by a query ([`RobotData`]); a component added here is spawned, snapshotted and
+/// restored alike, once it is added to [`RobotData`] and [`RobotStateRef`] as well (in the
+/// same place: the two serialize alike). Its [`Needs`] follow from its need entities' [`NeedOf`] links; its
 /// caregiver lists it among its [`Wards`].
 #[derive(Bundle, Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[bundle(ignore_from_components)]
@@ -66,38 +67,154 @@ pub struct RobotState {
     pub workspace: Option<Workspace>,
 }
 
-impl RobotState {
-    /// The state of `robot`, each component read by name; `None` if it lacks one.
-    pub fn read(robot: EntityRef) -> Option<Self> {
-        fn get<T: Component + Clone>(robot: &EntityRef) -> Option<T> {
-            robot.get::<T>().cloned()
+/// A robot's state borrowed from its world: it serializes exactly as the [`RobotState`] it
+/// would copy into, so that a checkpoint is written without copying the robots first.
+#[derive(Clone, Copy, Debug, Serialize)]
+#[allow(missing_docs)]
+pub struct RobotStateRef<'a> {
+    pub entity: Entity,
+    pub id: &'a RobotId,
+    pub stream: &'a Stream,
+    pub motivation: &'a Motivation,
+    pub reach: &'a Reach,
+    pub eyes: &'a Eyes,
+    pub surroundings: &'a Surroundings,
+    pub cared_by: &'a CaredBy,
+    pub percept: &'a Percept,
+    pub memory: &'a Memory,
+    pub repertoire: &'a Repertoire,
+    pub lexicon: &'a Lexicon,
+    pub affordance: &'a Affordance,
+    pub naming: &'a Naming,
+    pub intent: &'a Intent,
+    pub attempt: &'a Attempt,
+    pub exchange: &'a Exchange,
+    pub feedback: &'a Feedback,
+    pub turns: &'a Turns,
+    pub history: &'a History,
+    pub waits: &'a Waits,
+    pub verbs: Option<&'a Verbs>,
+    pub workspace: Option<&'a Workspace>,
+}
+
+/// What a query reads of a robot: its entity and each component of [`RobotState`], in its
+/// order (in two groups: a query reads at most 15 things at a time).
+pub type RobotData = (
+    Entity,
+    (
+        &'static RobotId,
+        &'static Stream,
+        &'static Motivation,
+        &'static Reach,
+        &'static Eyes,
+        &'static Surroundings,
+        &'static CaredBy,
+        &'static Percept,
+        &'static Memory,
+        &'static Repertoire,
+        &'static Lexicon,
+    ),
+    (
+        &'static Affordance,
+        &'static Naming,
+        &'static Intent,
+        &'static Attempt,
+        &'static Exchange,
+        &'static Feedback,
+        &'static Turns,
+        &'static History,
+        &'static Waits,
+        Option<&'static Verbs>,
+        Option<&'static Workspace>,
+    ),
+);
+
+impl<'a> RobotStateRef<'a> {
+    /// A robot's state from what a query of [`RobotData`] read of it.
+    pub fn from_item(item: QueryItem<'a, '_, RobotData>) -> Self {
+        let (
+            entity,
+            (
+                id,
+                stream,
+                motivation,
+                reach,
+                eyes,
+                surroundings,
+                cared_by,
+                percept,
+                memory,
+                repertoire,
+                lexicon,
+            ),
+            (
+                affordance,
+                naming,
+                intent,
+                attempt,
+                exchange,
+                feedback,
+                turns,
+                history,
+                waits,
+                verbs,
+                workspace,
+            ),
+        ) = item;
+        Self {
+            entity,
+            id,
+            stream,
+            motivation,
+            reach,
+            eyes,
+            surroundings,
+            cared_by,
+            percept,
+            memory,
+            repertoire,
+            lexicon,
+            affordance,
+            naming,
+            intent,
+            attempt,
+            exchange,
+            feedback,
+            turns,
+            history,
+            waits,
+            verbs,
+            workspace,
         }
-        let r = &robot;
-        Some(Self {
-            entity: robot.id(),
-            id: get(r)?,
-            stream: get(r)?,
-            motivation: get(r)?,
-            reach: get(r)?,
-            eyes: get(r)?,
-            surroundings: get(r)?,
-            cared_by: get(r)?,
-            percept: get(r)?,
-            memory: get(r)?,
-            repertoire: get(r)?,
-            lexicon: get(r)?,
-            affordance: get(r)?,
-            naming: get(r)?,
-            intent: get(r)?,
-            attempt: get(r)?,
-            exchange: get(r)?,
-            feedback: get(r)?,
-            turns: get(r)?,
-            history: get(r)?,
-            waits: get(r)?,
-            verbs: get(r),
-            workspace: get(r),
-        })
+    }
+
+    /// The state copied out.
+    pub fn to_state(self) -> RobotState {
+        RobotState {
+            entity: self.entity,
+            id: *self.id,
+            stream: self.stream.clone(),
+            motivation: *self.motivation,
+            reach: *self.reach,
+            eyes: self.eyes.clone(),
+            surroundings: self.surroundings.clone(),
+            cared_by: *self.cared_by,
+            percept: *self.percept,
+            memory: self.memory.clone(),
+            repertoire: self.repertoire.clone(),
+            lexicon: self.lexicon.clone(),
+            affordance: self.affordance.clone(),
+            naming: self.naming.clone(),
+            intent: *self.intent,
+            attempt: *self.attempt,
+            exchange: *self.exchange,
+            feedback: *self.feedback,
+            turns: *self.turns,
+            history: self.history.clone(),
+            waits: *self.waits,
+            verbs: self.verbs.cloned(),
+            workspace: self.workspace.cloned(),
+        }
     }
 }
 

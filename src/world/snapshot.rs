@@ -2,10 +2,11 @@
 //! random streams included, in a stable order.
 
 use super::components::*;
-use super::robot::RobotState;
+use super::robot::{RobotData, RobotState, RobotStateRef};
 use bevy_ecs::prelude::*;
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
+use serde::ser::{Error as _, SerializeSeq};
+use serde::{Deserialize, Serialize, Serializer};
 
 /// A need entity and its components.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -64,18 +65,115 @@ fn sorted<T>(mut items: Vec<T>, key: impl Fn(&T) -> Entity) -> Vec<T> {
     items
 }
 
+/// A world's state borrowed from it: it serializes exactly as the [`WorldState`] it would
+/// copy into. Its needs, objects and caregivers (a few per robot) are copied; its robots, most
+/// of the state, are read where they are.
+#[derive(Serialize)]
+#[allow(missing_docs)]
+pub struct WorldView<'a> {
+    pub clock: Clock,
+    pub robots: Robots<'a>,
+    pub needs: Vec<NeedState>,
+    pub objects: Vec<ObjectState>,
+    pub caregivers: Vec<CaregiverState>,
+}
+
+/// A world's robots, borrowed, in entity order (only those with every component): they
+/// serialize as a list of [`RobotState`].
+pub struct Robots<'a> {
+    world: &'a World,
+    query: QueryState<RobotData>,
+    entities: Vec<Entity>,
+}
+
+/// Some of a world's robots, borrowed: they serialize as a list of [`RobotState`].
+#[derive(Clone, Copy)]
+pub struct RobotSlice<'a> {
+    world: &'a World,
+    query: &'a QueryState<RobotData>,
+    entities: &'a [Entity],
+}
+
+impl<'a> RobotSlice<'a> {
+    /// The state of each, in order.
+    fn states(self) -> impl Iterator<Item = Option<RobotStateRef<'a>>> {
+        (self.entities.iter()).map(move |&robot| {
+            let item = self.query.get_manual(self.world, robot).ok()?;
+            Some(RobotStateRef::from_item(item))
+        })
+    }
+}
+
+impl<'a> Robots<'a> {
+    /// How many.
+    pub fn len(&self) -> usize {
+        self.entities.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.entities.is_empty()
+    }
+
+    /// All of them.
+    pub fn all(&self) -> RobotSlice<'_> {
+        RobotSlice {
+            world: self.world,
+            query: &self.query,
+            entities: &self.entities,
+        }
+    }
+
+    /// Runs of `n` of them (the last may be shorter), in order.
+    pub fn chunks(&self, n: usize) -> impl Iterator<Item = RobotSlice<'_>> {
+        (self.entities.chunks(n)).map(|entities| RobotSlice {
+            world: self.world,
+            query: &self.query,
+            entities,
+        })
+    }
+}
+
+impl Serialize for Robots<'_> {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        self.all().serialize(serializer)
+    }
+}
+
+impl Serialize for RobotSlice<'_> {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut list = serializer.serialize_seq(Some(self.entities.len()))?;
+        for state in self.states() {
+            let state = state.ok_or_else(|| S::Error::custom("a robot lost a component"))?;
+            list.serialize_element(&state)?;
+        }
+        list.end()
+    }
+}
+
+impl WorldView<'_> {
+    /// The state copied out.
+    pub fn to_state(self) -> WorldState {
+        let robots = (self.robots.chunks(1024).collect::<Vec<_>>().into_par_iter())
+            .flat_map_iter(|robots| robots.states().flatten().map(RobotStateRef::to_state))
+            .collect();
+        WorldState {
+            clock: self.clock,
+            robots,
+            needs: self.needs,
+            objects: self.objects,
+            caregivers: self.caregivers,
+        }
+    }
+}
+
 /// Captures the state of `world`.
 pub fn snapshot(world: &mut World) -> WorldState {
-    let robots: Vec<Entity> = world
-        .query_filtered::<Entity, With<RobotId>>()
-        .iter(world)
-        .collect();
-    // Robots are read side by side: in a large world they are most of its state.
-    let read: &World = world;
-    let robots = robots
-        .par_iter()
-        .filter_map(|&robot| RobotState::read(read.entity(robot)))
-        .collect();
+    view(world).to_state()
+}
+
+/// The state of `world`, borrowed from it.
+pub fn view(world: &mut World) -> WorldView<'_> {
     let mut motivations = world.query::<&Motivation>();
     let needs = world
         .query::<(Entity, &NeedOf, &Need)>()
@@ -135,9 +233,17 @@ pub fn snapshot(world: &mut World) -> WorldState {
             },
         )
         .collect();
-    WorldState {
+    let query = world.query::<RobotData>();
+    let world: &World = world;
+    let mut robots: Vec<Entity> = query.iter_manual(world).map(|item| item.0).collect();
+    robots.sort_by_key(|robot| robot.index());
+    WorldView {
         clock: *world.resource::<Clock>(),
-        robots: sorted(robots, |r| r.entity),
+        robots: Robots {
+            world,
+            query,
+            entities: robots,
+        },
         needs: sorted(needs, |n| n.entity),
         objects: sorted(objects, |o| o.entity),
         caregivers: sorted(caregivers, |c| c.entity),
