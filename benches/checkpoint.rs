@@ -64,6 +64,7 @@ fn header() -> Header {
         },
         step: STEP,
         log_bytes: 0,
+        log_crc: 0,
     }
 }
 

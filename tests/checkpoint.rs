@@ -370,6 +370,89 @@ fn checkpoints_that_cannot_be_trusted_are_refused() {
 }
 
 #[test]
+fn a_checkpoint_goes_on_only_with_the_log_it_was_taken_with() {
+    let dir = tempfile::tempdir().unwrap();
+    // Two points, one whose robots wait for their caregiver: it ends long after the other,
+    // whose results are in the log by the last checkpoint.
+    let scenario = variant(
+        dir.path(),
+        "paper_control.ron",
+        "two.ron",
+        &[
+            (
+                "population: Population(robots: 1, caregivers: 1),",
+                "population: Population(robots: 4, caregivers: 1),",
+            ),
+            (
+                "conditions: [",
+                "sweep: [Axis(field: \"population.capacity\", values: [0, 1])],\n    conditions: [",
+            ),
+        ],
+    );
+    let run = |out: &Path, seed: &str| {
+        ok(&[
+            "run",
+            s(&scenario),
+            "--reps",
+            "1",
+            "--seed",
+            seed,
+            "--out",
+            s(out),
+            "--checkpoint-every",
+            "100",
+        ]);
+    };
+    let (first, other) = (dir.path().join("first"), dir.path().join("other"));
+    run(&first, "1");
+    run(&other, "2");
+    let last = *steps(&first).last().unwrap();
+    assert!(
+        last > 300,
+        "the last checkpoint comes after the first point ended"
+    );
+    let refused = |folder: &Path| {
+        let out = motorlex(&["resume", s(folder)]);
+        let stderr = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{stderr}");
+        assert!(
+            stderr.contains("runs.jsonl: its first")
+                && stderr.contains("the checkpoint is from another run, or the log was changed"),
+            "{stderr}"
+        );
+    };
+    // The first run's checkpoint copied into the other run's folder: refused, and the other
+    // run's outputs are left as they were.
+    let copied = dir.path().join("copied");
+    stopped_after(&other, 0, &copied);
+    for file in ["summary.json", "curves.csv"] {
+        std::fs::copy(other.join(file), copied.join(file)).unwrap();
+    }
+    let name = format!("step-{last:010}.bin");
+    std::fs::copy(
+        first.join("checkpoint").join(&name),
+        copied.join("checkpoint").join(&name),
+    )
+    .unwrap();
+    let before = outputs(&copied);
+    refused(&copied);
+    assert!(outputs(&copied) == before, "nothing in the folder changed");
+    // A log changed by hand within what the checkpoint covers: refused.
+    let edited = dir.path().join("edited");
+    stopped_after(&first, last, &edited);
+    let log = std::fs::read_to_string(edited.join("runs.jsonl")).unwrap();
+    let changed = log.replacen("\"waits\":0", "\"waits\":9", 1);
+    assert_ne!(changed, log);
+    std::fs::write(edited.join("runs.jsonl"), changed).unwrap();
+    refused(&edited);
+    // Unchanged, it goes on.
+    let kept = dir.path().join("kept");
+    stopped_after(&first, last, &kept);
+    ok(&["resume", s(&kept)]);
+    assert_same_outputs(&first, &kept);
+}
+
+#[test]
 fn a_checkpoint_of_a_body_that_changed_since_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     let urdf = dir.path().join("arm.urdf");

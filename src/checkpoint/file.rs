@@ -607,8 +607,15 @@ fn decode_ron(path: &Path, bytes: &[u8]) -> Result<Checkpoint, CheckpointError> 
         path: path.to_owned(),
     };
     let text = std::str::from_utf8(bytes).map_err(|_| not_one())?;
+    // Text that opens as a checkpoint does is a damaged one where it does not read.
+    let begun = text.trim_start().starts_with('(') && text.contains("header:");
+    let torn = || {
+        damaged(
+            path,
+            "its checksum does not match: it is torn, cut short or was changed",
+        )
+    };
     let Some((body, crc)) = text.rsplit_once(RON_CRC) else {
-        let begun = text.trim_start().starts_with('(') && text.contains("header:");
         return Err(if begun {
             damaged(
                 path,
@@ -618,20 +625,28 @@ fn decode_ron(path: &Path, bytes: &[u8]) -> Result<Checkpoint, CheckpointError> 
             not_one()
         });
     };
-    let probe: Probe = ron::from_str(body).map_err(|_| not_one())?;
+    let crc = u32::from_str_radix(crc.trim_end(), 16)
+        .map_err(|_| damaged(path, "its checksum line does not read"));
+    let whole = crc.map(|crc| crc32fast::hash(body.as_bytes()) == crc);
+    let probe: Probe = match ron::from_str(body) {
+        Ok(probe) => probe,
+        Err(_) if !begun => return Err(not_one()),
+        Err(e) => {
+            return Err(if whole? {
+                damaged(path, format!("it does not decode: {e}"))
+            } else {
+                torn()
+            });
+        }
+    };
     if probe.header.format != FORMAT_VERSION {
         return Err(CheckpointError::Version {
             path: path.to_owned(),
             found: probe.header.format,
         });
     }
-    let crc = u32::from_str_radix(crc.trim_end(), 16)
-        .map_err(|_| damaged(path, "its checksum line does not read"))?;
-    if crc32fast::hash(body.as_bytes()) != crc {
-        return Err(damaged(
-            path,
-            "its checksum does not match: it is torn, cut short or was changed",
-        ));
+    if !whole? {
+        return Err(torn());
     }
     ron::from_str(body).map_err(|e| damaged(path, format!("it does not decode: {e}")))
 }

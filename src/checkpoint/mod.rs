@@ -101,6 +101,8 @@ pub struct Header {
     pub step: u64,
     /// Bytes of `runs.jsonl` then, every one on disk.
     pub log_bytes: u64,
+    /// The CRC-32 of those bytes: a checkpoint goes on only with the log it was taken with.
+    pub log_crc: u32,
 }
 
 /// A checkpoint: its header and the experiment's state.

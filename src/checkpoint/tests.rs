@@ -50,6 +50,7 @@ fn fixture() -> Fixture {
         },
         step: 40,
         log_bytes: 123,
+        log_crc: 0x1234_5678,
     };
     Fixture {
         header,

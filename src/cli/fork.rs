@@ -5,6 +5,7 @@ use super::run::{self, Job};
 use crate::checkpoint::{self, Origin};
 use crate::error::Error;
 use crate::experiment::Progress;
+use crate::report::check_log;
 use crate::scenario::{self, AxisValue, Presence, Scenario, sweep};
 use std::path::{Path, PathBuf};
 
@@ -193,7 +194,8 @@ pub(super) fn prepare(
 /// Copies the part of `dir`'s `runs.jsonl` written before the checkpoint `job` goes on from
 /// into the new folder, so that the fork's log holds every world.
 pub(super) fn copy_log(dir: &Path, job: &Job) -> Result<(), Error> {
-    let bytes = job.from.as_ref().map_or(0, |f| f.header.log_bytes);
+    let (bytes, crc) =
+        (job.from.as_ref()).map_or((0, 0), |f| (f.header.log_bytes, f.header.log_crc));
     let source = dir.join("runs.jsonl");
     let read =
         std::fs::read(&source).map_err(|e| Error::Usage(format!("{}: {e}", source.display())))?;
@@ -203,6 +205,7 @@ pub(super) fn copy_log(dir: &Path, job: &Job) -> Result<(), Error> {
             source.display()
         )));
     };
+    check_log(&source, head, crc)?;
     let target = job.dir.join("runs.jsonl");
     std::fs::create_dir_all(&job.dir)
         .and_then(|()| std::fs::write(&target, head))

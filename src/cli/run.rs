@@ -163,10 +163,17 @@ pub(super) fn execute(job: Job) -> Result<(), Error> {
         checkpoints,
         from,
     } = job;
-    prepare_output(&dir)?;
+    // A resumed run's log is checked before anything in its folder changes.
     let log = match &from {
-        None => RunLog::create(&dir)?,
-        Some(from) => RunLog::resume(&dir, from.header.log_bytes)?,
+        None => {
+            prepare_output(&dir)?;
+            RunLog::create(&dir)?
+        }
+        Some(from) => {
+            let log = RunLog::resume(&dir, from.header.log_bytes, from.header.log_crc)?;
+            prepare_output(&dir)?;
+            log
+        }
     };
     let setups = setups(&points);
     let total = (setups.iter().map(|s| robot_iterations(s))).fold(0, u64::saturating_add);
@@ -206,13 +213,15 @@ pub(super) fn execute(job: Job) -> Result<(), Error> {
             let mut writer = Writer::new(dir.join("checkpoint"), spec.format, spec.keep);
             let scenario_hash = checkpoint::scenario_hash(&setups);
             let mut save = |state: &StateView| -> Result<(), Error> {
+                let (log_bytes, log_crc) = log.sync()?;
                 let header = Header {
                     format: FORMAT_VERSION,
                     motorlex: env!("CARGO_PKG_VERSION").to_owned(),
                     scenario_hash,
                     run: spec.clone(),
                     step: state.step,
-                    log_bytes: log.sync()?,
+                    log_bytes,
+                    log_crc,
                 };
                 Ok(writer.write(&header, state)?)
             };

@@ -32,11 +32,37 @@ fn append_json<T: Serialize + ?Sized>(bytes: &mut Vec<u8>, value: &T) {
 }
 
 /// `runs.jsonl`: one line per finished world, written as worlds finish, so that a run cut
-/// short leaves every finished world on disk (a last line may be cut off).
+/// short leaves every finished world on disk (a last line may be cut off). It keeps the
+/// CRC-32 of what it holds, so that a checkpoint goes on only with the log it was taken with.
 pub struct RunLog {
     path: PathBuf,
-    /// The file, and the first write that failed.
-    file: Mutex<(BufWriter<File>, Option<std::io::Error>)>,
+    file: Mutex<Open>,
+}
+
+/// The log being written.
+struct Open {
+    file: BufWriter<File>,
+    /// The first write that failed.
+    failed: Option<std::io::Error>,
+    /// The CRC-32 of every byte of the file.
+    crc: crc32fast::Hasher,
+}
+
+/// The error of a log that is not the one a checkpoint was taken with.
+fn other_log(path: &Path, bytes: u64) -> Error {
+    Error::Usage(format!(
+        "{}: its first {bytes} bytes are not those the checkpoint was taken after: the checkpoint is from another run, or the log was changed",
+        path.display()
+    ))
+}
+
+/// Refuses `head`, the first bytes of the log at `path`, unless their CRC-32 is `crc`.
+pub fn check_log(path: &Path, head: &[u8], crc: u32) -> Result<(), Error> {
+    if crc32fast::hash(head) == crc {
+        Ok(())
+    } else {
+        Err(other_log(path, head.len() as u64))
+    }
 }
 
 impl RunLog {
@@ -46,13 +72,18 @@ impl RunLog {
         let file = File::create(&path).map_err(output_error(&path))?;
         Ok(Self {
             path,
-            file: Mutex::new((BufWriter::new(file), None)),
+            file: Mutex::new(Open {
+                file: BufWriter::new(file),
+                failed: None,
+                crc: crc32fast::Hasher::new(),
+            }),
         })
     }
 
     /// Opens `runs.jsonl` in `dir` to go on after its first `bytes` bytes, cutting off what
-    /// was written after them (by a run stopped after its last checkpoint).
-    pub fn resume(dir: &Path, bytes: u64) -> Result<Self, Error> {
+    /// was written after them (by a run stopped after its last checkpoint); refused unless
+    /// those bytes have the CRC-32 `crc`.
+    pub fn resume(dir: &Path, bytes: u64, crc: u32) -> Result<Self, Error> {
         let path = dir.join("runs.jsonl");
         let file = fs::OpenOptions::new()
             .read(true)
@@ -74,31 +105,50 @@ impl RunLog {
                 path.display()
             )));
         }
+        let mut head = crc32fast::Hasher::new();
+        let mut reader = std::io::Read::take(&file, bytes);
+        let mut buffer = vec![0; 1 << 20];
+        loop {
+            let n = std::io::Read::read(&mut reader, &mut buffer).map_err(output_error(&path))?;
+            if n == 0 {
+                break;
+            }
+            head.update(&buffer[..n]);
+        }
+        if head.clone().finalize() != crc {
+            return Err(other_log(&path, bytes));
+        }
         file.set_len(bytes).map_err(output_error(&path))?;
         let mut file = BufWriter::new(file);
         file.seek(std::io::SeekFrom::End(0))
             .map_err(output_error(&path))?;
         Ok(Self {
             path,
-            file: Mutex::new((file, None)),
+            file: Mutex::new(Open {
+                file,
+                failed: None,
+                crc: head,
+            }),
         })
     }
 
-    /// Flushes the log and syncs it to disk; returns its length in bytes, or the first write
-    /// that failed.
-    pub fn sync(&self) -> Result<u64, Error> {
+    /// Flushes the log and syncs it to disk; returns its length in bytes and its CRC-32, or
+    /// the first write that failed.
+    pub fn sync(&self) -> Result<(u64, u32), Error> {
         let mut guard = self
             .file
             .lock()
             .unwrap_or_else(|poisoned| poisoned.into_inner());
-        let (file, failed) = &mut *guard;
+        let Open { file, failed, crc } = &mut *guard;
         if let Some(e) = failed.take() {
             return Err(output_error(&self.path)(e));
         }
-        file.flush()
+        let length = file
+            .flush()
             .and_then(|()| file.get_ref().sync_data())
             .and_then(|()| file.stream_position())
-            .map_err(output_error(&self.path))
+            .map_err(output_error(&self.path))?;
+        Ok((length, crc.clone().finalize()))
     }
 
     /// Appends a finished world of point `point`, condition `condition`: each robot's words,
@@ -169,18 +219,20 @@ impl RunLog {
             .file
             .lock()
             .unwrap_or_else(|poisoned| poisoned.into_inner());
-        let (file, failed) = &mut *guard;
-        if let Err(e) = file.write_all(&bytes).and_then(|()| file.flush()) {
-            failed.get_or_insert(e);
+        let Open { file, failed, crc } = &mut *guard;
+        match file.write_all(&bytes).and_then(|()| file.flush()) {
+            Ok(()) => crc.update(&bytes),
+            Err(e) => {
+                failed.get_or_insert(e);
+            }
         }
     }
 
     /// Flushes the log; reports a write that failed.
     pub fn finish(self) -> Result<(), Error> {
-        let (mut file, failed) = self
-            .file
-            .into_inner()
-            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        let Open {
+            mut file, failed, ..
+        } = (self.file.into_inner()).unwrap_or_else(|poisoned| poisoned.into_inner());
         match failed {
             Some(e) => Err(output_error(&self.path)(e)),
             None => file.flush().map_err(output_error(&self.path)),
