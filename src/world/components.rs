@@ -393,3 +393,25 @@ pub struct Instructions(pub Vec<Command>);
 /// What the robot made of each command of the test phase.
 #[derive(Component, Clone, Debug, Default, PartialEq, Serialize)]
 pub struct Trials(pub Vec<Trial>);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_history_packs_two_bytes_a_step_and_refuses_a_third_truth_value() {
+        let steps = [(2, true), (0, false)];
+        let history = History(
+            (steps.iter())
+                .map(|&(need, satisfied)| Step { need, satisfied })
+                .collect(),
+        );
+        let bytes = postcard::to_allocvec(&history).unwrap();
+        assert_eq!(bytes, [4, 2, 1, 0, 0]);
+        assert_eq!(postcard::from_bytes::<History>(&bytes).unwrap(), history);
+        assert!(postcard::from_bytes::<History>(&[2, 0, 2]).is_err());
+        assert!(postcard::from_bytes::<History>(&[3, 0, 1, 0]).is_err());
+        let text = ron::to_string(&history).unwrap();
+        assert_eq!(text, "([(need:2,satisfied:true),(need:0,satisfied:false)])");
+    }
+}
