@@ -44,7 +44,8 @@ where
     if serializer.is_human_readable() {
         return serializer.collect_seq(values.iter());
     }
-    // A robot's largest run (its Q-table) packs within this without allocating.
+    // A robot's usual runs (its Q-table, its perceptrons' weights, a history of up to 512
+    // steps) pack within this without allocating.
     let mut bytes: SmallVec<[u8; 1024]> = SmallVec::new();
     bytes.resize(values.len() * T::SIZE, 0);
     for (value, out) in values.iter().zip(bytes.chunks_exact_mut(T::SIZE)) {

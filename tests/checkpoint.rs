@@ -445,6 +445,22 @@ fn a_checkpoint_goes_on_only_with_the_log_it_was_taken_with() {
     assert_ne!(changed, log);
     std::fs::write(edited.join("runs.jsonl"), changed).unwrap();
     refused(&edited);
+    // Nor can it be forked.
+    let fork = dir.path().join("fork");
+    let out = motorlex(&[
+        "fork",
+        s(&edited),
+        "--at",
+        &last.to_string(),
+        "--out",
+        s(&fork),
+    ]);
+    let stderr = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("the checkpoint is from another run, or the log was changed"),
+        "{stderr}"
+    );
     // Unchanged, it goes on.
     let kept = dir.path().join("kept");
     stopped_after(&first, last, &kept);

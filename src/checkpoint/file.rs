@@ -8,8 +8,8 @@
 //! its clock, its caregivers and how many blocks of robots, needs and objects follow for it;
 //! then, world by world, its robots, needs and objects, [`PER_BLOCK`] to a block (postcard
 //! lists). Blocks are encoded side by side, straight from the worlds, which a single postcard
-//! stream would not allow. They are not compressed: LZ4 halves them, but costs three times
-//! what encoding them does, on cores that the run needs (see `docs/performance.md`).
+//! stream would not allow. They are not compressed: LZ4 halves them, but costs about twice
+//! the encoding's core time, on cores that the run needs (see `docs/performance.md`).
 //! The RON layout: the checkpoint as RON text, then a line `// crc32 XXXXXXXX` over the
 //! text before it.
 
@@ -31,7 +31,7 @@ const MAGIC: &[u8; 8] = b"MLXCKPT\0";
 /// Robots, needs or objects in one block.
 const PER_BLOCK: usize = 2048;
 
-/// Most bytes in a block: far above what [`PER_BLOCK`] robots take.
+/// Most bytes in a block, checked when writing: far above what [`PER_BLOCK`] robots take.
 const MOST_BLOCK_BYTES: usize = 1 << 30;
 
 /// The comment that ends a RON checkpoint.
@@ -255,9 +255,11 @@ impl Writer {
         match self.pending.take().map(std::thread::JoinHandle::join) {
             None => Ok(()),
             Some(Ok(written)) => {
+                let pieces = written?;
                 if self.format == Format::Bin {
-                    // The blocks, less the file's opening piece.
-                    self.spare = written?.into_iter().skip(1).collect();
+                    // The blocks: not the file's opening, closing length and CRC.
+                    let blocks = pieces.len().saturating_sub(3);
+                    self.spare = pieces.into_iter().skip(1).take(blocks).collect();
                 }
                 Ok(())
             }
@@ -383,7 +385,7 @@ fn blocks_of(state: &StateView, spare: Vec<Vec<u8>>) -> Vec<Vec<u8>> {
     // Block i goes into the buffer that held block i last time, with room for it to have
     // grown by a quarter (histories lengthen), so that encoding seldom reallocates; one
     // without is replaced by one with room to grow by half.
-    let mut buffers = spare.into_iter().map(|mut buffer| {
+    let mut spare = spare.into_iter().map(|mut buffer| {
         if buffer.capacity() < buffer.len() + buffer.len() / 4 {
             return Vec::with_capacity(buffer.len() + buffer.len() / 2);
         }
@@ -391,7 +393,7 @@ fn blocks_of(state: &StateView, spare: Vec<Vec<u8>>) -> Vec<Vec<u8>> {
         buffer
     });
     let mut buffer = || {
-        let mut buffer = buffers.next().unwrap_or_default();
+        let mut buffer = spare.next().unwrap_or_default();
         buffer.extend_from_slice(&[0; 4]);
         buffer
     };
@@ -533,11 +535,19 @@ fn decode_bin(path: &Path, bytes: &[u8]) -> Result<Checkpoint, CheckpointError> 
     Ok(Checkpoint { header, state })
 }
 
+/// The value that `block` holds, with nothing after it.
+fn whole<T: serde::de::DeserializeOwned>(block: &[u8]) -> Result<T, String> {
+    match postcard::take_from_bytes(block) {
+        Ok((value, [])) => Ok(value),
+        Ok((_, rest)) => Err(format!("a block has {} bytes after its value", rest.len())),
+        Err(e) => Err(e.to_string()),
+    }
+}
+
 /// The state from its blocks, as [`blocks_of`] made them.
 fn assemble(blocks: &[&[u8]]) -> Result<ExperimentState, String> {
     let (first, rest) = blocks.split_first().ok_or("it has no blocks")?;
-    let outline: Outline<WorldResults, Vec<CaregiverState>> =
-        postcard::from_bytes(first).map_err(|e| e.to_string())?;
+    let outline: Outline<WorldResults, Vec<CaregiverState>> = whole(first)?;
     let mut rest = rest.iter();
     let mut next = |n: u32| -> Result<Vec<&[u8]>, String> {
         (0..n)
@@ -549,11 +559,9 @@ fn assemble(blocks: &[&[u8]]) -> Result<ExperimentState, String> {
             .collect()
     };
     fn decode<T: serde::de::DeserializeOwned + Send>(blocks: Vec<&[u8]>) -> Result<Vec<T>, String> {
-        let parts: Vec<Vec<T>> = blocks
-            .into_par_iter()
-            .map(postcard::from_bytes)
-            .collect::<Result<_, _>>()
-            .map_err(|e| e.to_string())?;
+        let parts: Vec<Vec<T>> = (blocks.into_par_iter())
+            .map(whole)
+            .collect::<Result<_, _>>()?;
         Ok(parts.into_iter().flatten().collect())
     }
     let mut jobs = Vec::with_capacity(outline.jobs.len());

@@ -151,12 +151,15 @@ fn both_encodings_read_back_what_was_written() {
 
 #[test]
 fn a_later_checkpoint_replaces_the_one_before_only_with_keep_last() {
-    let mut fixture = fixture();
-    let header = fixture.header.clone();
     for (keep, kept) in [(Keep::Last, vec![50]), (Keep::All, vec![40, 50])] {
+        let mut fixture = fixture();
+        let header = fixture.header.clone();
         let dir = tempfile::tempdir().unwrap();
         let mut writer = Writer::new(dir.path().to_owned(), Format::Bin, keep);
         writer.write(&header, &fixture.view()).unwrap();
+        let earlier = fixture.state();
+        // The second goes into the first one's buffers, with a state that has grown.
+        fixture.running.advance(50, &|_| ());
         let later = Header {
             step: 50,
             ..header.clone()
@@ -168,6 +171,15 @@ fn a_later_checkpoint_replaces_the_one_before_only_with_keep_last() {
         let (path, newest, skipped) = latest(dir.path()).unwrap();
         assert!(path.ends_with("step-0000000050.bin") && skipped.is_empty());
         assert_eq!(newest.header.step, 50);
+        let state = fixture.state();
+        assert!(
+            newest.state == state,
+            "{keep:?}: the later state reads back"
+        );
+        assert!(
+            newest.state != earlier,
+            "{keep:?}: it is not the earlier one"
+        );
     }
 }
 

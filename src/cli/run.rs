@@ -170,9 +170,9 @@ pub(super) fn execute(job: Job) -> Result<(), Error> {
             RunLog::create(&dir)?
         }
         Some(from) => {
-            let log = RunLog::resume(&dir, from.header.log_bytes, from.header.log_crc)?;
+            let log = RunLog::check(&dir, from.header.log_bytes, from.header.log_crc)?;
             prepare_output(&dir)?;
-            log
+            log.resume()?
         }
     };
     let setups = setups(&points);

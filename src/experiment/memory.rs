@@ -66,8 +66,8 @@ fn bytes<T: serde::Serialize>(value: &T) -> u64 {
 }
 
 /// The memory a run of `setups` (one per point) will take on `workers` threads; `all_at_once`
-/// where every world is held side by side (a run with checkpoints, which also copies the
-/// worlds' state while writing one).
+/// where every world is held side by side (a run with checkpoints, which also keeps the
+/// encoded state of the last checkpoint, about as large, from one checkpoint to the next).
 pub fn estimate(setups: &[Arc<Setup>], workers: u64, all_at_once: bool) -> Estimate {
     let (mut largest, mut results) = (0u64, 0u64);
     for setup in setups {

@@ -39,6 +39,41 @@ pub struct RunLog {
     file: Mutex<Open>,
 }
 
+/// `runs.jsonl` found to be the log a checkpoint was taken with ([`RunLog::check`]).
+pub struct CheckedLog {
+    path: PathBuf,
+    file: File,
+    /// Bytes the checkpoint covers.
+    bytes: u64,
+    /// Their CRC-32.
+    crc: crc32fast::Hasher,
+}
+
+impl CheckedLog {
+    /// The log, to go on after the bytes the checkpoint covers: what was written after them
+    /// (by a run stopped after its last checkpoint) is cut off.
+    pub fn resume(self) -> Result<RunLog, Error> {
+        let CheckedLog {
+            path,
+            file,
+            bytes,
+            crc,
+        } = self;
+        file.set_len(bytes).map_err(output_error(&path))?;
+        let mut file = BufWriter::new(file);
+        file.seek(std::io::SeekFrom::End(0))
+            .map_err(output_error(&path))?;
+        Ok(RunLog {
+            path,
+            file: Mutex::new(Open {
+                file,
+                failed: None,
+                crc,
+            }),
+        })
+    }
+}
+
 /// The log being written.
 struct Open {
     file: BufWriter<File>,
@@ -80,10 +115,9 @@ impl RunLog {
         })
     }
 
-    /// Opens `runs.jsonl` in `dir` to go on after its first `bytes` bytes, cutting off what
-    /// was written after them (by a run stopped after its last checkpoint); refused unless
-    /// those bytes have the CRC-32 `crc`.
-    pub fn resume(dir: &Path, bytes: u64, crc: u32) -> Result<Self, Error> {
+    /// Checks `runs.jsonl` in `dir` before a run goes on after its first `bytes` bytes:
+    /// refused unless it has them and their CRC-32 is `crc`. Nothing is changed yet.
+    pub fn check(dir: &Path, bytes: u64, crc: u32) -> Result<CheckedLog, Error> {
         let path = dir.join("runs.jsonl");
         let file = fs::OpenOptions::new()
             .read(true)
@@ -118,17 +152,11 @@ impl RunLog {
         if head.clone().finalize() != crc {
             return Err(other_log(&path, bytes));
         }
-        file.set_len(bytes).map_err(output_error(&path))?;
-        let mut file = BufWriter::new(file);
-        file.seek(std::io::SeekFrom::End(0))
-            .map_err(output_error(&path))?;
-        Ok(Self {
+        Ok(CheckedLog {
             path,
-            file: Mutex::new(Open {
-                file,
-                failed: None,
-                crc: head,
-            }),
+            file,
+            bytes,
+            crc: head,
         })
     }
 
@@ -140,8 +168,10 @@ impl RunLog {
             .lock()
             .unwrap_or_else(|poisoned| poisoned.into_inner());
         let Open { file, failed, crc } = &mut *guard;
-        if let Some(e) = failed.take() {
-            return Err(output_error(&self.path)(e));
+        // A failed write stays failed: the file no longer holds what the CRC covers.
+        if let Some(e) = failed {
+            let again = std::io::Error::new(e.kind(), e.to_string());
+            return Err(output_error(&self.path)(again));
         }
         let length = file
             .flush()

@@ -9,7 +9,7 @@ mod text;
 mod verb_plot;
 mod verbs;
 
-pub use files::{RunLog, check_log, prepare_output, write_outputs};
+pub use files::{CheckedLog, RunLog, check_log, prepare_output, write_outputs};
 pub use population::{Moments, PhaseSpread, PopulationSummary, Quantiles, RobotRow};
 pub use progress::{Progress, Unit};
 pub use summary::{

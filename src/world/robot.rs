@@ -9,8 +9,8 @@ use serde::{Deserialize, Serialize};
 /// A robot entity and all its components. Spawned as a bundle (see [`spawn_robot`]) and read
 /// back by a query ([`RobotData`]); a component added here is spawned, snapshotted and
 /// restored alike, once it is added to [`RobotData`] and [`RobotStateRef`] as well (in the
-/// same place: the two serialize alike). Its [`Needs`] follow from its need entities' [`NeedOf`] links; its
-/// caregiver lists it among its [`Wards`].
+/// same place: the two serialize alike). Its [`Needs`] follow from its need entities'
+/// [`NeedOf`] links; its caregiver lists it among its [`Wards`].
 #[derive(Bundle, Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[bundle(ignore_from_components)]
 pub struct RobotState {
