@@ -268,8 +268,8 @@ impl Writer {
     }
 }
 
-/// Writes `pieces` one after another into `file`. (One at a time: the system takes a
-/// file's writes one at a time anyway.)
+/// Writes `pieces` one after another into `file` (from one thread: ext4 takes a file's
+/// buffered writes one at a time).
 fn write_pieces(mut file: &File, pieces: &[Vec<u8>]) -> std::io::Result<()> {
     pieces.iter().try_for_each(|piece| file.write_all(piece))
 }
