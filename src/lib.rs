@@ -18,7 +18,7 @@
 //! - [`physics`]: rapier3d scenes where motors play gestures and grasps move objects.
 //! - [`placement`]: the table, the places objects stand at, where a let-go object rests.
 //! - [`projection`]: principal components and silhouettes of trajectories (Fig. 8).
-//! - [`stats`]: moving averages (Eq. 4), convergence, Welch's t-test.
+//! - [`stats`]: moving averages (Eq. 4), convergence, Welch's t-test, effect sizes and their intervals.
 //! - [`stereo`]: stereo cameras, disparity and depth estimates.
 //! - [`verbs`]: demonstrations, the verb model, and the test phase's commands.
 //!

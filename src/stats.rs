@@ -1,8 +1,8 @@
 //! Statistics of the paper's evaluation: moving-average reward (Eq. 4), convergence time,
-//! sample moments and Welch's t-test.
+//! sample moments, Welch's t-test and the effect sizes reported beside it.
 
 use serde::Serialize;
-use statrs::distribution::{ContinuousCDF, StudentsT};
+use statrs::distribution::{ContinuousCDF, Normal, StudentsT};
 
 /// The paper's moving average (Eq. 4): at iteration n (1-based), the mean of the last
 /// `min(n, window)` rewards. Writes one value per reward into `out`.
@@ -91,6 +91,60 @@ pub fn welch(a: &[f64], b: &[f64]) -> Option<Welch> {
     })
 }
 
+/// Two samples compared: Welch's test, the difference of means with its confidence interval,
+/// and Hedges' g (the standardized difference, corrected for small samples) with its interval.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Comparison {
+    /// Welch's test of a against b.
+    pub welch: Welch,
+    /// Sample sizes of a and b (each >= 2).
+    pub n: (usize, usize),
+    /// Means of a and b.
+    pub means: (f64, f64),
+    /// Mean of a minus mean of b.
+    pub difference: f64,
+    /// The 95 % Welch interval of the difference; `None` when both samples are constant.
+    pub difference_ci: Option<(f64, f64)>,
+    /// Hedges' g, (mean a - mean b) / pooled sd times the small-sample correction; `None`
+    /// when both samples are constant.
+    pub hedges_g: Option<f64>,
+    /// The 95 % interval of g (normal approximation of Hedges and Olkin); `None` with g.
+    pub hedges_g_ci: Option<(f64, f64)>,
+}
+
+/// Compares `a` with `b` (each needs at least two values; `None` otherwise).
+pub fn compare(a: &[f64], b: &[f64]) -> Option<Comparison> {
+    let welch = welch(a, b)?;
+    let ((ma, sa), (mb, sb)) = (mean_sd(a), mean_sd(b));
+    let (na, nb) = (a.len() as f64, b.len() as f64);
+    let difference = ma - mb;
+    let difference_ci = welch.df.and_then(|df| {
+        let q = StudentsT::new(0.0, 1.0, df).ok()?.inverse_cdf(0.975);
+        let se = (sa * sa / na + sb * sb / nb).sqrt();
+        Some((difference - q * se, difference + q * se))
+    });
+    let pooled = (((na - 1.0) * sa * sa + (nb - 1.0) * sb * sb) / (na + nb - 2.0)).sqrt();
+    let (hedges_g, hedges_g_ci) = if pooled > 0.0 {
+        let d = difference / pooled;
+        let correction = 1.0 - 3.0 / (4.0 * (na + nb) - 9.0);
+        let se = correction * ((na + nb) / (na * nb) + d * d / (2.0 * (na + nb))).sqrt();
+        let z = Normal::standard().inverse_cdf(0.975);
+        let g = correction * d;
+        (Some(g), Some((g - z * se, g + z * se)))
+    } else {
+        (None, None)
+    };
+    Some(Comparison {
+        welch,
+        n: (a.len(), b.len()),
+        means: (ma, mb),
+        difference,
+        difference_ci,
+        hedges_g,
+        hedges_g_ci,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -128,6 +182,23 @@ mod tests {
         assert!((w.t.unwrap() + 1.897_367).abs() < 1e-5, "{w:?}");
         assert!((w.df.unwrap() - 5.882_353).abs() < 1e-5, "{w:?}");
         assert!((w.p - 0.107_531).abs() < 1e-5, "{w:?}");
+    }
+
+    #[test]
+    fn comparison_matches_known_values() {
+        // SciPy: ttest_ind(...).confidence_interval(0.95) gives (-6.887742, 0.887742); Hedges'
+        // g = -1.083871 with standard error 0.620537 by the formula of Hedges and Olkin.
+        let c = compare(&[1.0, 2.0, 3.0, 4.0, 5.0], &[2.0, 4.0, 6.0, 8.0, 10.0]).unwrap();
+        let close = |x: f64, y: f64| (x - y).abs() < 1e-5;
+        assert_eq!((c.n, c.means, c.difference), ((5, 5), (3.0, 6.0), -3.0));
+        let (lo, hi) = c.difference_ci.unwrap();
+        assert!(close(lo, -6.887_742) && close(hi, 0.887_742), "{c:?}");
+        assert!(close(c.hedges_g.unwrap(), -1.083_871), "{c:?}");
+        let (lo, hi) = c.hedges_g_ci.unwrap();
+        assert!(close(lo, -2.300_100) && close(hi, 0.132_358), "{c:?}");
+        let constant = compare(&[1.0, 1.0], &[2.0, 2.0]).unwrap();
+        assert_eq!((constant.hedges_g, constant.difference_ci), (None, None));
+        assert_eq!(constant.difference, -1.0);
     }
 
     #[test]

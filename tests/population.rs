@@ -519,3 +519,127 @@ fn robots_see_their_caregiver_come_and_go() {
     let flips = seen.windows(2).filter(|w| w[0] != w[1]).count();
     assert_eq!(flips, 3, "left, came back, left again: {seen:?}");
 }
+
+/// Both vocabulary conditions with another population line and `reps` repetitions.
+fn vocabulary_with(population: &str, reps: u32) -> Arc<Setup> {
+    let src = std::fs::read_to_string("scenarios/paper_vocabulary.ron")
+        .unwrap()
+        .replace(
+            "population: Population(robots: 1, caregivers: 1),",
+            population,
+        );
+    let mut setup =
+        scenario::parse(Path::new("scenarios/vocabulary.ron"), &src).expect("valid scenario");
+    setup.reps = reps;
+    Arc::new(setup)
+}
+
+/// Each condition's total vocabulary, averaged over the robots grouped by `key`.
+fn group_means(
+    results: &[experiment::WorldResults],
+    key: impl Fn(&motorlex::experiment::RobotResult) -> u32,
+) -> Vec<Vec<f64>> {
+    results
+        .iter()
+        .map(|batch| {
+            let mut groups = std::collections::BTreeMap::<u32, (f64, f64)>::new();
+            for r in &batch.robots {
+                let g = groups.entry(key(r)).or_default();
+                g.0 += f64::from(r.nouns + r.verbs);
+                g.1 += 1.0;
+            }
+            groups.values().map(|&(sum, n)| sum / n).collect()
+        })
+        .collect()
+}
+
+#[test]
+fn conditions_are_tested_on_repetitions_not_on_robots_that_share_a_world() {
+    use motorlex::report::TestUnit;
+    let setup = vocabulary_with("population: Population(robots: 6, caregivers: 2),", 5);
+    let results = experiment::run(&setup, setup.reps, 1, &|_| ()).unwrap();
+    let summary = summarize(&setup, setup.reps, &results).summary;
+    let total = &summary.tests[0];
+    assert_eq!(total.metric, "vocabulary.total");
+    assert_eq!(
+        (total.unit, total.n_a, total.n_b),
+        (TestUnit::Repetition, 5, 5)
+    );
+    let means = group_means(&results, |r| r.id.rep);
+    let welch = motorlex::stats::welch(&means[0], &means[1]).unwrap();
+    assert_eq!(total.p, welch.p, "the test runs on the repetitions' means");
+    let robots = motorlex::stats::welch(
+        &summary.conditions[0]
+            .vocabulary
+            .total
+            .per_robot
+            .iter()
+            .map(|&v| f64::from(v))
+            .collect::<Vec<_>>(),
+        &summary.conditions[1]
+            .vocabulary
+            .total
+            .per_robot
+            .iter()
+            .map(|&v| f64::from(v))
+            .collect::<Vec<_>>(),
+    )
+    .unwrap();
+    assert!(
+        robots.p < total.p,
+        "30 robots per condition would look surer than 5 repetitions: {} vs {}",
+        robots.p,
+        total.p
+    );
+    let [lo, hi] = total.difference_ci95.unwrap();
+    assert!(lo < total.difference && total.difference < hi, "{total:?}");
+    assert!(
+        total.difference < 0.0 && total.hedges_g.unwrap() < 0.0,
+        "{total:?}"
+    );
+}
+
+#[test]
+fn one_repetition_is_tested_on_its_caregiver_groups_where_they_are_independent() {
+    use motorlex::report::TestUnit;
+    let line = "population: Population(robots: 12, caregivers: 4, table: PerRobot),";
+    let setup = vocabulary_with(line, 1);
+    let results = experiment::run(&setup, 1, 1, &|_| ()).unwrap();
+    let summary = summarize(&setup, 1, &results).summary;
+    assert_eq!(summary.untested, None);
+    let total = &summary.tests[0];
+    assert_eq!(
+        (total.unit, total.n_a, total.n_b),
+        (TestUnit::CaregiverGroup, 4, 4)
+    );
+    // Robots are dealt to caregivers in blocks of three.
+    let means = group_means(&results, |r| r.id.index / 3);
+    let welch = motorlex::stats::welch(&means[0], &means[1]).unwrap();
+    assert_eq!(total.p, welch.p);
+
+    // Where caregiver groups are not independent, or there is one, nothing is tested.
+    for (line, why) in [
+        (
+            "population: Population(robots: 12, caregivers: 1),",
+            "one caregiver",
+        ),
+        (
+            "population: Population(robots: 12, caregivers: 4, pairing: Reshuffle(every: 10)),",
+            "change caregivers",
+        ),
+        (
+            "population: Population(robots: 12, caregivers: 4, in_use_steps: 5),",
+            "share one table",
+        ),
+    ] {
+        let setup = vocabulary_with(line, 1);
+        let results = experiment::run(&setup, 1, 1, &|_| ()).unwrap();
+        let summary = summarize(&setup, 1, &results).summary;
+        assert!(summary.tests.is_empty(), "{line}: {:?}", summary.tests);
+        assert!(
+            summary.untested.is_some_and(|w| w.contains(why)),
+            "{line}: {:?}",
+            summary.untested
+        );
+    }
+}

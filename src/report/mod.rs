@@ -1,5 +1,6 @@
 //! Results: the summary of every condition, and the files and text that show it.
 
+mod comparison;
 mod files;
 mod plot;
 mod population;
@@ -9,12 +10,13 @@ mod text;
 mod verb_plot;
 mod verbs;
 
+pub use comparison::{TestSummary, Unit as TestUnit};
 pub use files::{CheckedLog, RunLog, check_log, prepare_output, write_outputs};
 pub use population::{Moments, PhaseSpread, PopulationSummary, Quantiles, RobotRow};
 pub use progress::{Progress, Unit};
 pub use summary::{
     ConditionSummary, Curves, Dist, ForkedFrom, OrderedMap, Parameters, PhaseSummary, PointSummary,
-    Report, Summary, TestSummary, summarize, summarize_points,
+    Report, Summary, summarize, summarize_points,
 };
 pub use text::{duration, human_summary, rate, timing_line};
 pub use verbs::{CommandSummary, Spread, VerbModelSummary, command_text, verb_summary};

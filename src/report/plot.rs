@@ -119,6 +119,7 @@ mod tests {
             reps: 1,
             conditions: Vec::new(),
             tests: Vec::new(),
+            untested: None,
             points: Vec::new(),
             forked_from: None,
         };

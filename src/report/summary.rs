@@ -1,12 +1,13 @@
 //! The contents of `summary.json` (schema 1), computed from the robots' results.
 
+use super::comparison::{TestSummary, tests, unit};
 use super::population::{PopulationSummary, RobotRow, curves as curve_pass, population};
 use super::verbs::{VerbModelSummary, verb_summary};
 use crate::experiment::{RobotResult, WorldResults};
 use crate::lexicon::Gesture;
 use crate::robot::Arm;
 use crate::scenario::{AxisValue, Setup};
-use crate::stats::{convergence, mean_sd, welch};
+use crate::stats::{convergence, mean_sd};
 use serde::Serialize as DeriveSerialize;
 use serde::ser::{Serialize, Serializer};
 
@@ -129,25 +130,6 @@ pub struct ConditionSummary {
     pub verb_model: Option<VerbModelSummary>,
 }
 
-/// A comparison between two conditions.
-#[derive(Clone, Debug, PartialEq, DeriveSerialize)]
-pub struct TestSummary {
-    /// What is compared, e.g. `vocabulary.total`.
-    pub metric: String,
-    /// First condition.
-    pub a: String,
-    /// Second condition.
-    pub b: String,
-    /// Which test: `welch_t`.
-    pub test: &'static str,
-    /// t statistic (null when both samples are constant).
-    pub t: Option<f64>,
-    /// Degrees of freedom (null when both samples are constant).
-    pub df: Option<f64>,
-    /// Two-sided p-value.
-    pub p: f64,
-}
-
 /// `summary.json`, schema 1.
 #[derive(Clone, Debug, PartialEq, DeriveSerialize)]
 pub struct Summary {
@@ -161,8 +143,11 @@ pub struct Summary {
     pub reps: u32,
     /// One entry per condition, in file order.
     pub conditions: Vec<ConditionSummary>,
-    /// Welch tests between every pair of conditions.
+    /// Welch tests between every pair of conditions, on independent units.
     pub tests: Vec<TestSummary>,
+    /// Why there are no tests between conditions although there are several; absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub untested: Option<&'static str>,
     /// With a sweep, one entry per grid point (and `conditions` and `tests` are empty);
     /// absent without one.
     #[serde(skip_serializing_if = "Vec::is_empty")]
@@ -190,8 +175,11 @@ pub struct PointSummary {
     pub parameters: Parameters,
     /// One entry per condition, as in a run without a sweep.
     pub conditions: Vec<ConditionSummary>,
-    /// Welch tests between every pair of conditions.
+    /// Welch tests between every pair of conditions, on independent units.
     pub tests: Vec<TestSummary>,
+    /// Why there are no tests between conditions although there are several; absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub untested: Option<&'static str>,
 }
 
 /// Mean and sd of the moving-average curve, per condition, for `curves.csv`.
@@ -351,38 +339,18 @@ pub fn summarize(setup: &Setup, reps: u32, results: &[WorldResults]) -> Report {
         curves.names.push(cond.name.clone());
         curves.curves.push(c);
     }
-    let mut tests = Vec::new();
-    for i in 0..conditions.len() {
-        for j in i + 1..conditions.len() {
-            for (metric, pick) in [
-                (
-                    "vocabulary.total",
-                    (|v: &Vocabulary| &v.total) as fn(&Vocabulary) -> &Dist,
-                ),
-                ("vocabulary.nouns", |v: &Vocabulary| &v.nouns),
-                ("vocabulary.verbs", |v: &Vocabulary| &v.verbs),
-            ] {
-                let sample = |c: &ConditionSummary| {
-                    pick(&c.vocabulary)
-                        .per_robot
-                        .iter()
-                        .map(|&v| f64::from(v))
-                        .collect::<Vec<_>>()
-                };
-                if let Some(w) = welch(&sample(&conditions[i]), &sample(&conditions[j])) {
-                    tests.push(TestSummary {
-                        metric: metric.to_owned(),
-                        a: conditions[i].name.clone(),
-                        b: conditions[j].name.clone(),
-                        test: "welch_t",
-                        t: w.t.map(|t| round(t, 6)),
-                        df: w.df.map(|d| round(d, 6)),
-                        p: w.p,
-                    });
-                }
-            }
+    let (tests, untested) = match unit(setup, reps) {
+        Ok(unit) => {
+            let named: Vec<(&str, &[RobotResult])> = setup
+                .conditions
+                .iter()
+                .zip(results)
+                .map(|(c, batch)| (c.name.as_str(), batch.robots.as_slice()))
+                .collect();
+            (tests(setup, unit, &named), None)
         }
-    }
+        Err(why) => (Vec::new(), (setup.conditions.len() > 1).then_some(why)),
+    };
     let summary = Summary {
         schema: 1,
         scenario: setup.name.clone(),
@@ -390,6 +358,7 @@ pub fn summarize(setup: &Setup, reps: u32, results: &[WorldResults]) -> Report {
         reps,
         conditions,
         tests,
+        untested,
         points: Vec::new(),
         forked_from: None,
     };
@@ -424,6 +393,7 @@ pub fn summarize_points(
             reps: first.map_or(0, |s| s.reps),
             conditions: Vec::new(),
             tests: Vec::new(),
+            untested: None,
             points: Vec::new(),
             forked_from: None,
         },
@@ -446,6 +416,7 @@ pub fn summarize_points(
             parameters: Parameters(parameters.to_vec()),
             conditions: point.summary.conditions,
             tests: point.summary.tests,
+            untested: point.summary.untested,
         });
     }
     report

@@ -1,7 +1,8 @@
 //! The human summary printed by `motorlex run`.
 
+use super::comparison::{TestSummary, Unit};
 use super::population::PopulationSummary;
-use super::summary::{ConditionSummary, Dist, Summary, TestSummary};
+use super::summary::{ConditionSummary, Dist, Summary};
 use super::verbs::VerbModelSummary;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -76,8 +77,18 @@ pub fn human_summary(summary: &Summary) -> String {
             fork.run, fork.step
         );
     }
-    let mut blocks: Vec<(String, &[ConditionSummary], &[TestSummary])> =
-        vec![(String::new(), &summary.conditions, &summary.tests)];
+    type Block<'a> = (
+        String,
+        &'a [ConditionSummary],
+        &'a [TestSummary],
+        Option<&'a str>,
+    );
+    let mut blocks: Vec<Block> = vec![(
+        String::new(),
+        &summary.conditions,
+        &summary.tests,
+        summary.untested,
+    )];
     for point in &summary.points {
         let values: Vec<String> = point
             .parameters
@@ -89,9 +100,10 @@ pub fn human_summary(summary: &Summary) -> String {
             format!("\n== {}", values.join(", ")),
             &point.conditions,
             &point.tests,
+            point.untested,
         ));
     }
-    for (title, conditions, tests) in blocks {
+    for (title, conditions, tests, untested) in blocks {
         if !title.is_empty() {
             let _ = writeln!(out, "{title}");
         }
@@ -102,6 +114,9 @@ pub fn human_summary(summary: &Summary) -> String {
             summary.reps,
         );
         write_tests(&mut out, tests);
+        if let Some(why) = untested {
+            let _ = writeln!(out, "\nno tests between conditions: {why}");
+        }
     }
     out
 }
@@ -220,13 +235,33 @@ fn verb_line(m: &VerbModelSummary) -> String {
     )
 }
 
+/// One line per test: the unit and its counts, the means, Welch's t and p, the difference with
+/// its interval and Hedges' g with its interval.
 fn write_tests(out: &mut String, tests: &[TestSummary]) {
+    let interval =
+        |ci: Option<[f64; 2]>| ci.map_or("-".to_owned(), |[lo, hi]| format!("[{lo:.2}, {hi:.2}]"));
     for t in tests {
-        let t_text = t.t.map_or("-".to_owned(), |t| format!("{t:.2}"));
+        let unit = match t.unit {
+            Unit::Repetition => "repetitions",
+            Unit::CaregiverGroup => "caregiver groups",
+        };
+        let number = |v: Option<f64>| v.map_or("-".to_owned(), |v| format!("{v:.2}"));
         let _ = writeln!(
             out,
-            "\n{}: {} vs {}: Welch t = {t_text}, p = {:.2e}",
-            t.metric, t.a, t.b, t.p
+            "\n{}: {} vs {}, {} vs {} {unit}: means {:.2} vs {:.2}\n  Welch t = {}, p = {:.2e}; difference {:.2} words, 95 % CI {}; Hedges' g {}, 95 % CI {}",
+            t.metric,
+            t.a,
+            t.b,
+            t.n_a,
+            t.n_b,
+            t.mean_a,
+            t.mean_b,
+            number(t.t),
+            t.p,
+            t.difference,
+            interval(t.difference_ci95),
+            number(t.hedges_g),
+            interval(t.hedges_g_ci95),
         );
     }
 }
