@@ -637,7 +637,7 @@ fn one_repetition_is_tested_on_its_caregiver_groups_where_they_are_independent()
         let summary = summarize(&setup, 1, &results).summary;
         assert!(summary.tests.is_empty(), "{line}: {:?}", summary.tests);
         assert!(
-            summary.untested.is_some_and(|w| w.contains(why)),
+            summary.untested.as_deref().is_some_and(|w| w.contains(why)),
             "{line}: {:?}",
             summary.untested
         );

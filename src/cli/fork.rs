@@ -183,6 +183,7 @@ pub(super) fn prepare(
         ..spec
     };
     Ok(Job {
+        scenario: spec.scenario.clone(),
         points,
         dir: out,
         threads,

@@ -110,6 +110,11 @@ pub enum Task {
         #[arg(long, value_enum, default_value_t)]
         format: snapshot::Encoding,
     },
+    /// Write DIR/report.html, the paper's figures and tables, from a finished run's folder.
+    Report {
+        /// The run's output folder.
+        dir: PathBuf,
+    },
     /// Parse and validate a scenario; print what it would run.
     Check {
         /// The scenario file (RON).
@@ -240,6 +245,7 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
             run::fits(&points, (&scenario, &source), threads, every.is_some())?;
             run::claim_folder(&dir, force)?;
             run::execute(run::Job {
+                scenario,
                 points,
                 dir,
                 threads,
@@ -263,6 +269,7 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
                 path.display()
             );
             run::execute(run::Job {
+                scenario: spec.scenario.clone(),
                 points,
                 dir,
                 threads,
@@ -294,6 +301,11 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
             run::claim_folder(&job.dir, force)?;
             fork::copy_log(&dir, &job)?;
             run::execute(job)
+        }
+        Task::Report { dir } => {
+            let path = crate::report::report_folder(&dir)?;
+            show(&format!("{}\n", path.display()));
+            Ok(())
         }
         Task::Snapshot {
             scenario,

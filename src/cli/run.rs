@@ -12,8 +12,8 @@ use crate::experiment::{
 };
 use crate::physics::Physics;
 use crate::report::{
-    ForkedFrom, Progress, RunLog, Unit, human_summary, prepare_output, summarize_points,
-    timing_line, write_outputs,
+    ForkedFrom, Progress, Provenance, RunLog, Unit, human_summary, prepare_output,
+    summarize_points, timing_line, write_outputs,
 };
 use crate::scenario::{self, AxisValue, Point, Setup};
 use std::io::IsTerminal;
@@ -24,6 +24,8 @@ use std::time::Instant;
 
 /// A run to make.
 pub(super) struct Job {
+    /// The scenario file, as the provenance names it.
+    pub scenario: PathBuf,
     /// Every point of the scenario, flags applied.
     pub points: Vec<Point>,
     /// The output folder.
@@ -107,7 +109,14 @@ pub(super) fn fits(
 }
 
 /// The files a run writes into its folder.
-const RUN_FILES: [&str; 4] = ["summary.json", "runs.jsonl", "curves.csv", "checkpoint"];
+const RUN_FILES: [&str; 6] = [
+    "summary.json",
+    "runs.jsonl",
+    "curves.csv",
+    "report.html",
+    "provenance.json",
+    "checkpoint",
+];
 
 /// Makes `dir` a run's folder: refused if it holds an earlier run's files, unless `force`,
 /// which removes them.
@@ -157,6 +166,7 @@ fn done_in(from: &ExperimentState) -> (u64, u64) {
 /// Runs `job` and writes its outputs.
 pub(super) fn execute(job: Job) -> Result<(), Error> {
     let Job {
+        scenario,
         points,
         dir,
         threads,
@@ -271,7 +281,13 @@ pub(super) fn execute(job: Job) -> Result<(), Error> {
                 step: origin.step,
                 changes: origin.changes,
             });
-    write_outputs(&dir, &report)?;
+    let provenance = Provenance {
+        motorlex: env!("CARGO_PKG_VERSION").to_owned(),
+        scenario: scenario.display().to_string(),
+        scenario_hash: format!("{:016x}", checkpoint::scenario_hash(&setups)),
+        command: std::env::args().collect(),
+    };
+    write_outputs(&dir, &report, &provenance)?;
     show(&human_summary(&report.summary));
     show(&format!(
         "\n{}",

@@ -11,10 +11,10 @@ use crate::experiment::RobotResult;
 use crate::scenario::{Pairing, Setup, TableScope};
 use crate::stats::compare;
 use crate::world::attended_by;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The independent unit that tests between conditions count as one sample.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Unit {
     /// One repetition: the mean over its robots.
@@ -71,7 +71,7 @@ pub fn unit_means(
 }
 
 /// A comparison between two conditions on independent units.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TestSummary {
     /// What is compared, e.g. `vocabulary.total`.
     pub metric: String,
@@ -80,7 +80,7 @@ pub struct TestSummary {
     /// Second condition.
     pub b: String,
     /// Which test: `welch_t`.
-    pub test: &'static str,
+    pub test: String,
     /// What one sample is: the mean of a repetition's robots, or of a caregiver's robots.
     pub unit: Unit,
     /// Units of `a`.
@@ -135,7 +135,7 @@ pub fn tests(setup: &Setup, unit: Unit, conditions: &[(&str, &[RobotResult])]) -
                     metric: metric.to_owned(),
                     a: a.to_owned(),
                     b: b.to_owned(),
-                    test: "welch_t",
+                    test: "welch_t".to_owned(),
                     unit,
                     n_a: c.n.0,
                     n_b: c.n.1,

@@ -1,5 +1,7 @@
 //! Writing a run's files: `curves.csv`, the figure, and `summary.json` last and atomically.
 
+use super::folder::write_page;
+use super::page::{Provenance, page};
 use super::plot::reward_figure;
 use super::summary::{Parameters, Report};
 use super::verb_plot::{paths_figure, words_figure};
@@ -284,9 +286,10 @@ pub fn prepare_output(dir: &Path) -> Result<(), Error> {
     }
 }
 
-/// Writes the results into `dir` (see [`prepare_output`]); `summary.json` comes last, written
-/// to a temporary name and then renamed, so a folder with a `summary.json` holds a whole run.
-pub fn write_outputs(dir: &Path, report: &Report) -> Result<(), Error> {
+/// Writes the results into `dir` (see [`prepare_output`]), `report.html` and
+/// `provenance.json` among them; `summary.json` comes last, written to a temporary name and
+/// then renamed, so a folder with a `summary.json` holds a whole run.
+pub fn write_outputs(dir: &Path, report: &Report, provenance: &Provenance) -> Result<(), Error> {
     let (summary, curves) = (&report.summary, &report.curves);
     let final_path = dir.join("summary.json");
 
@@ -341,6 +344,12 @@ pub fn write_outputs(dir: &Path, report: &Report) -> Result<(), Error> {
             fs::write(&path, svg).map_err(output_error(&path))?;
         }
     }
+
+    let provenance_path = dir.join("provenance.json");
+    let text =
+        serde_json::to_string_pretty(provenance).expect("provenance always serializes") + "\n";
+    fs::write(&provenance_path, text).map_err(output_error(&provenance_path))?;
+    write_page(dir, &page(summary, curves, Some(provenance)))?;
 
     let json = serde_json::to_string_pretty(summary).expect("a summary always serializes") + "\n";
     let tmp = dir.join(".summary.json.tmp");

@@ -2,6 +2,8 @@
 
 mod comparison;
 mod files;
+mod folder;
+mod page;
 mod plot;
 mod population;
 mod progress;
@@ -12,6 +14,8 @@ mod verbs;
 
 pub use comparison::{TestSummary, Unit as TestUnit};
 pub use files::{CheckedLog, RunLog, check_log, prepare_output, write_outputs};
+pub use folder::report_folder;
+pub use page::{Provenance, page};
 pub use population::{Moments, PhaseSpread, PopulationSummary, Quantiles, RobotRow};
 pub use progress::{Progress, Unit};
 pub use summary::{

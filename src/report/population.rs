@@ -7,14 +7,14 @@ use crate::lexicon::WordKind;
 use crate::scenario::Setup;
 use crate::stats::{convergence, mean_sd, moving_average};
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Bins of the per-iteration histograms the reward quantiles are read from: quantiles are
 /// exact to 1/BINS of the reward range.
 const BINS: usize = 200;
 
 /// Mean, sample sd and range of a quantity over robots.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Moments {
     /// Mean.
     pub mean: f64,
@@ -43,7 +43,7 @@ impl Moments {
 
 /// The 10th, 50th and 90th percentiles over robots of their moving-average reward, per
 /// iteration (read from histograms of 200 bins over the reward range).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Quantiles {
     /// 10th percentile per iteration.
     pub p10: Vec<f64>,
@@ -54,7 +54,7 @@ pub struct Quantiles {
 }
 
 /// How the robots' own convergence times spread in one phase.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PhaseSpread {
     /// First iteration of the phase.
     pub phase_start: u32,
@@ -64,10 +64,16 @@ pub struct PhaseSpread {
     pub converged: f64,
     /// Convergence times of those robots (null when none converges).
     pub iteration: Option<Moments>,
+    /// Robots converging in each bin of [`CONVERGENCE_BIN`] iterations from `phase_start`
+    /// (the last bin may be shorter).
+    pub histogram: Vec<u64>,
 }
 
+/// Iterations per bin of a phase's convergence histogram.
+pub const CONVERGENCE_BIN: u32 = 10;
+
 /// How loaded the caregivers are.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CaregiverLoad {
     /// Caregivers over all repetitions.
     pub caregivers: usize,
@@ -82,7 +88,7 @@ pub struct CaregiverLoad {
 }
 
 /// Population measures of one condition (every robot of every repetition).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PopulationSummary {
     /// Robots measured.
     pub robots: usize,
@@ -294,11 +300,16 @@ pub fn population(
                 .filter_map(|c| c[k])
                 .map(|t| t as f64)
                 .collect();
+            let mut histogram = vec![0; (end - start) as usize / CONVERGENCE_BIN as usize + 1];
+            for &t in &times {
+                histogram[(t as usize - start as usize) / CONVERGENCE_BIN as usize] += 1;
+            }
             PhaseSpread {
                 phase_start: start,
                 phase_end: end,
                 converged: share(times.len() as u64),
                 iteration: (!times.is_empty()).then(|| Moments::of(&times)),
+                histogram,
             }
         })
         .collect();

@@ -3,13 +3,15 @@
 use super::comparison::{TestSummary, tests, unit};
 use super::population::{PopulationSummary, RobotRow, curves as curve_pass, population};
 use super::verbs::{VerbModelSummary, verb_summary};
+use crate::caregiver::PresenceSchedule;
 use crate::experiment::{RobotResult, WorldResults};
 use crate::lexicon::Gesture;
 use crate::robot::Arm;
 use crate::scenario::{AxisValue, Setup};
 use crate::stats::{convergence, mean_sd};
-use serde::Serialize as DeriveSerialize;
+use serde::de::{Deserializer, MapAccess, Visitor};
 use serde::ser::{Serialize, Serializer};
+use serde::{Deserialize, Serialize as DeriveSerialize};
 
 /// Keys and values serialized as a JSON object in this order.
 #[derive(Clone, Debug, PartialEq)]
@@ -31,6 +33,39 @@ impl Serialize for Parameters {
     }
 }
 
+/// Reads a JSON object into its entries, in the order they are written.
+struct Entries<V>(std::marker::PhantomData<V>);
+
+impl<'de, V: Deserialize<'de>> Visitor<'de> for Entries<V> {
+    type Value = Vec<(String, V)>;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str("an object")
+    }
+
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
+        let mut entries = Vec::with_capacity(map.size_hint().unwrap_or(0));
+        while let Some(entry) = map.next_entry()? {
+            entries.push(entry);
+        }
+        Ok(entries)
+    }
+}
+
+impl<'de> Deserialize<'de> for OrderedMap {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_map(Entries(std::marker::PhantomData))
+            .map(Self)
+    }
+}
+
+impl<'de> Deserialize<'de> for Parameters {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_map(Entries(std::marker::PhantomData))
+            .map(Self)
+    }
+}
+
 /// `x` rounded to `decimals` decimals, for stable, readable output.
 pub fn round(x: f64, decimals: i32) -> f64 {
     let scale = 10f64.powi(decimals);
@@ -38,7 +73,7 @@ pub fn round(x: f64, decimals: i32) -> f64 {
 }
 
 /// A distribution over robots: mean, sample sd, and each robot's value (rep-major).
-#[derive(Clone, Debug, PartialEq, DeriveSerialize)]
+#[derive(Clone, Debug, PartialEq, DeriveSerialize, Deserialize)]
 pub struct Dist {
     /// Mean.
     pub mean: f64,
@@ -62,7 +97,7 @@ impl Dist {
 }
 
 /// Vocabulary sizes: grounded nouns, verbs, and both.
-#[derive(Clone, Debug, PartialEq, DeriveSerialize)]
+#[derive(Clone, Debug, PartialEq, DeriveSerialize, Deserialize)]
 pub struct Vocabulary {
     /// Nouns plus verbs.
     pub total: Dist,
@@ -73,7 +108,7 @@ pub struct Vocabulary {
 }
 
 /// One phase of a condition and its convergence.
-#[derive(Clone, Debug, PartialEq, DeriveSerialize)]
+#[derive(Clone, Debug, PartialEq, DeriveSerialize, Deserialize)]
 pub struct PhaseSummary {
     /// First iteration of the phase (1-based).
     pub phase_start: u32,
@@ -87,7 +122,7 @@ pub struct PhaseSummary {
 }
 
 /// One context row of the rep-0 Q-table.
-#[derive(Clone, Debug, PartialEq, DeriveSerialize)]
+#[derive(Clone, Debug, PartialEq, DeriveSerialize, Deserialize)]
 pub struct ContextRow {
     /// The need, the caregiver's presence, and objects out of reach if any.
     pub label: String,
@@ -96,7 +131,7 @@ pub struct ContextRow {
 }
 
 /// The Q-table of one robot, as in the paper's Tables I and II.
-#[derive(Clone, Debug, PartialEq, DeriveSerialize)]
+#[derive(Clone, Debug, PartialEq, DeriveSerialize, Deserialize)]
 pub struct QTableSummary {
     /// Repetition.
     pub rep: u32,
@@ -107,7 +142,7 @@ pub struct QTableSummary {
 }
 
 /// Everything measured for one condition.
-#[derive(Clone, Debug, PartialEq, DeriveSerialize)]
+#[derive(Clone, Debug, PartialEq, DeriveSerialize, Deserialize)]
 pub struct ConditionSummary {
     /// Condition name.
     pub name: String,
@@ -119,6 +154,8 @@ pub struct ConditionSummary {
     pub reward_curve: Vec<f64>,
     /// Convergence per phase.
     pub convergence: Vec<PhaseSummary>,
+    /// When the caregiver is there (its comings and goings split the phases).
+    pub caregiver_presence: PresenceSchedule,
     /// Vocabulary sizes.
     pub vocabulary: Vocabulary,
     /// The Q-table of robot 0 of rep 0.
@@ -131,7 +168,7 @@ pub struct ConditionSummary {
 }
 
 /// `summary.json`, schema 1.
-#[derive(Clone, Debug, PartialEq, DeriveSerialize)]
+#[derive(Clone, Debug, PartialEq, DeriveSerialize, Deserialize)]
 pub struct Summary {
     /// Schema version.
     pub schema: u32,
@@ -147,10 +184,10 @@ pub struct Summary {
     pub tests: Vec<TestSummary>,
     /// Why there are no tests between conditions although there are several; absent otherwise.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub untested: Option<&'static str>,
+    pub untested: Option<String>,
     /// With a sweep, one entry per grid point (and `conditions` and `tests` are empty);
     /// absent without one.
-    #[serde(skip_serializing_if = "Vec::is_empty")]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub points: Vec<PointSummary>,
     /// Where the run was forked from; absent for a run from the start.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -158,7 +195,7 @@ pub struct Summary {
 }
 
 /// The run and checkpoint a forked run went on from, and what it changed.
-#[derive(Clone, Debug, PartialEq, DeriveSerialize)]
+#[derive(Clone, Debug, PartialEq, DeriveSerialize, Deserialize)]
 pub struct ForkedFrom {
     /// The run folder forked.
     pub run: String,
@@ -169,7 +206,7 @@ pub struct ForkedFrom {
 }
 
 /// The results of one point of a sweep.
-#[derive(Clone, Debug, PartialEq, DeriveSerialize)]
+#[derive(Clone, Debug, PartialEq, DeriveSerialize, Deserialize)]
 pub struct PointSummary {
     /// The value of every swept field.
     pub parameters: Parameters,
@@ -179,7 +216,7 @@ pub struct PointSummary {
     pub tests: Vec<TestSummary>,
     /// Why there are no tests between conditions although there are several; absent otherwise.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub untested: Option<&'static str>,
+    pub untested: Option<String>,
 }
 
 /// Mean and sd of the moving-average curve, per condition, for `curves.csv`.
@@ -327,6 +364,7 @@ pub fn summarize(setup: &Setup, reps: u32, results: &[WorldResults]) -> Report {
             window: setup.window,
             reward_curve: mean,
             convergence,
+            caregiver_presence: cond.presence.clone(),
             vocabulary: Vocabulary {
                 total: Dist::of(robots.iter().map(|r| r.nouns + r.verbs).collect()),
                 nouns: Dist::of(robots.iter().map(|r| r.nouns).collect()),
@@ -349,7 +387,10 @@ pub fn summarize(setup: &Setup, reps: u32, results: &[WorldResults]) -> Report {
                 .collect();
             (tests(setup, unit, &named), None)
         }
-        Err(why) => (Vec::new(), (setup.conditions.len() > 1).then_some(why)),
+        Err(why) => (
+            Vec::new(),
+            (setup.conditions.len() > 1).then(|| why.to_owned()),
+        ),
     };
     let summary = Summary {
         schema: 1,

@@ -87,7 +87,7 @@ pub fn human_summary(summary: &Summary) -> String {
         String::new(),
         &summary.conditions,
         &summary.tests,
-        summary.untested,
+        summary.untested.as_deref(),
     )];
     for point in &summary.points {
         let values: Vec<String> = point
@@ -100,7 +100,7 @@ pub fn human_summary(summary: &Summary) -> String {
             format!("\n== {}", values.join(", ")),
             &point.conditions,
             &point.tests,
-            point.untested,
+            point.untested.as_deref(),
         ));
     }
     for (title, conditions, tests, untested) in blocks {
@@ -326,6 +326,7 @@ mod tests {
             phase_end,
             converged,
             iteration: None,
+            histogram: Vec::new(),
         };
         let p = PopulationSummary {
             robots: 1000,

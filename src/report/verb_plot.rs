@@ -37,72 +37,96 @@ fn bounds(points: impl Iterator<Item = (f64, f64)>) -> ((f64, f64), (f64, f64)) 
     (pad(x), pad(y))
 }
 
-/// Fig. 6: for give (top) and take (bottom), each trained command's demonstrated path
-/// (solid) and the path of the trajectory generated for it (dashed), seen from above.
+/// A point of a path, root frame, projected on a plane.
+type Projection = fn(&[f64; 3]) -> (f64, f64);
+
+/// The three projections of an end-effector path: from above (lateral y against forward
+/// x), from the front (y against height z) and from the side (x against z), with their axes.
+const VIEWS: [(&str, &str, &str, Projection); 3] = [
+    ("from above", "y, lateral (m)", "x, forward (m)", |p| {
+        (p[1], p[0])
+    }),
+    ("from the front", "y, lateral (m)", "z, up (m)", |p| {
+        (p[1], p[2])
+    }),
+    ("from the side", "x, forward (m)", "z, up (m)", |p| {
+        (p[0], p[2])
+    }),
+];
+
+/// Fig. 6: for give (top row) and take (bottom row), each trained command's demonstrated path
+/// (solid) and the path of the trajectory generated for it (dashed), in three projections,
+/// with the legend beside them.
 pub fn paths_figure(title: &str, verbs: &VerbModelSummary) -> String {
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (800, 900)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, (1240, 860)).into_drawing_area();
         let drawn = (|| -> Drawn<'_> {
             root.fill(&WHITE)?;
-            let panels = root.split_evenly((2, 1));
-            for (panel, verb) in panels.iter().zip(["give", "take"]) {
+            let root = root.titled(
+                &format!(
+                    "{title}: demonstrated (solid) against generated (dashed) end-effector paths"
+                ),
+                ("sans-serif", 18),
+            )?;
+            let rows = root.split_evenly((2, 1));
+            for (row, verb) in rows.iter().zip(["give", "take"]) {
                 let trained: Vec<&CommandSummary> = verbs
                     .commands
                     .iter()
                     .filter(|c| c.kind == CommandKind::Trained && c.words.starts_with(verb))
                     .collect();
-                let top = |p: &[f64; 3]| (p[1], p[0]);
-                let ((x0, x1), (y0, y1)) = bounds(
-                    trained
-                        .iter()
-                        .flat_map(|c| c.path.iter().chain(&c.gesture_path))
-                        .map(top),
-                );
-                let mut chart = ChartBuilder::on(panel)
-                    .caption(
-                        format!("{title}: \"{verb}\", demonstrated (solid) vs generated (dashed)"),
-                        ("sans-serif", 18),
-                    )
-                    .margin(12)
-                    .x_label_area_size(40)
-                    .y_label_area_size(55)
-                    .build_cartesian_2d(x0..x1, y0..y1)?;
-                chart
-                    .configure_mesh()
-                    .x_desc("y, lateral (m)")
-                    .y_desc("x, forward (m)")
-                    .x_label_formatter(&tick)
-                    .y_label_formatter(&tick)
-                    .draw()?;
+                let (plots, key) = row.split_horizontally(1000);
+                for (panel, (view, x_desc, y_desc, project)) in
+                    plots.split_evenly((1, 3)).iter().zip(VIEWS)
+                {
+                    let ((x0, x1), (y0, y1)) = bounds(
+                        trained
+                            .iter()
+                            .flat_map(|c| c.path.iter().chain(&c.gesture_path))
+                            .map(project),
+                    );
+                    let mut chart = ChartBuilder::on(panel)
+                        .caption(format!("\"{verb}\", {view}"), ("sans-serif", 15))
+                        .margin(8)
+                        .x_label_area_size(36)
+                        .y_label_area_size(52)
+                        .build_cartesian_2d(x0..x1, y0..y1)?;
+                    chart
+                        .configure_mesh()
+                        .x_desc(x_desc)
+                        .y_desc(y_desc)
+                        .x_labels(5)
+                        .x_label_formatter(&tick)
+                        .y_label_formatter(&tick)
+                        .draw()?;
+                    for (k, c) in trained.iter().enumerate() {
+                        let colour = Palette99::pick(k).to_rgba();
+                        chart.draw_series(LineSeries::new(
+                            c.gesture_path.iter().map(project),
+                            colour.stroke_width(2),
+                        ))?;
+                        chart.draw_series(DashedLineSeries::new(
+                            c.path.iter().map(project),
+                            5,
+                            4,
+                            colour.stroke_width(2),
+                        ))?;
+                    }
+                }
                 for (k, c) in trained.iter().enumerate() {
                     let colour = Palette99::pick(k).to_rgba();
-                    chart
-                        .draw_series(LineSeries::new(
-                            c.gesture_path.iter().map(top),
-                            colour.stroke_width(2),
-                        ))?
-                        .label(format!(
+                    let y = 40 + 20 * k as i32;
+                    key.draw(&PathElement::new([(8, y), (34, y)], colour.stroke_width(3)))?;
+                    key.draw(&Text::new(
+                        format!(
                             "{} ({:.1} mm)",
                             c.words,
                             c.mean_error_m.unwrap_or(0.0) * 1e3
-                        ))
-                        .legend(move |(x, y)| {
-                            PathElement::new([(x, y), (x + 20, y)], colour.stroke_width(2))
-                        });
-                    chart.draw_series(DashedLineSeries::new(
-                        c.path.iter().map(top),
-                        5,
-                        4,
-                        colour.stroke_width(2),
+                        ),
+                        (40, y - 7),
+                        ("sans-serif", 13),
                     ))?;
-                }
-                if !trained.is_empty() {
-                    chart
-                        .configure_series_labels()
-                        .border_style(BLACK)
-                        .background_style(WHITE)
-                        .draw()?;
                 }
             }
             root.present()?;
@@ -150,6 +174,9 @@ pub fn words_figure(title: &str, verbs: &VerbModelSummary) -> String {
                 .x_label_formatter(&tick)
                 .y_label_formatter(&tick)
                 .draw()?;
+            // Gestures end where they start, at rest: each label goes where its curve is
+            // farthest out, once every curve is drawn.
+            let mut labels = Vec::new();
             for c in singles {
                 let colour = if c.kind == CommandKind::Verb {
                     RGBColor(214, 39, 40)
@@ -158,20 +185,58 @@ pub fn words_figure(title: &str, verbs: &VerbModelSummary) -> String {
                 };
                 let curve = c.pca_curve.iter().map(|p| (p[0], p[1]));
                 chart.draw_series(LineSeries::new(curve, colour.stroke_width(2)))?;
-                // Gestures end where they start, at rest: the label goes where the curve
-                // is farthest out.
                 let start = c.pca_curve[0];
                 let far = c.pca_curve.iter().max_by(|a, b| {
                     let d = |p: &&[f64; 2]| (p[0] - start[0]).hypot(p[1] - start[1]);
                     d(a).total_cmp(&d(b))
                 });
                 if let Some(end) = far {
-                    chart.draw_series([Text::new(
-                        c.words.clone(),
-                        (end[0], end[1]),
-                        ("sans-serif", 14).into_font().color(&colour),
-                    )])?;
+                    labels.push((
+                        c.words.as_str(),
+                        chart.backend_coord(&(end[0], end[1])),
+                        colour,
+                    ));
                 }
+            }
+            // Each label on a white ground, moved up or down until it covers no other.
+            let mut placed: Vec<(i32, i32, i32, i32)> = Vec::new();
+            for (words, (px, py), colour) in labels {
+                let (w, h) = (8 * words.chars().count() as i32 + 6, 17);
+                let free = |x: i32, y: i32| {
+                    y >= 0
+                        && y + h <= 650
+                        && placed.iter().all(|&(a, b, aw, ah)| {
+                            x + w <= a || a + aw <= x || y + h <= b || b + ah <= y
+                        })
+                };
+                let x = (px + 4).clamp(0, 800 - w);
+                let spot = (0..40)
+                    .map(|i| {
+                        let step = (i + 1) / 2 * 9;
+                        if i % 2 == 0 {
+                            py - h + step
+                        } else {
+                            py - h - step
+                        }
+                    })
+                    .find(|&y| free(x, y))
+                    .unwrap_or(py - h);
+                placed.push((x, spot, w, h));
+                if (spot - (py - h)).abs() > h / 2 {
+                    root.draw(&PathElement::new(
+                        [(px, py), (x, spot + h / 2)],
+                        colour.stroke_width(1),
+                    ))?;
+                }
+                root.draw(&Rectangle::new(
+                    [(x, spot), (x + w, spot + h)],
+                    WHITE.mix(0.85).filled(),
+                ))?;
+                root.draw(&Text::new(
+                    words.to_owned(),
+                    (x + 3, spot + 1),
+                    ("sans-serif", 14).into_font().color(&colour),
+                ))?;
             }
             root.present()?;
             Ok(())

@@ -5,11 +5,11 @@ use super::summary::round;
 use crate::experiment::RobotResult;
 use crate::scenario::Setup;
 use crate::verbs::{CommandKind, Measures, Trial, word_map};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 /// A measure's mean and sample sd over the robots that have it.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Spread {
     /// Mean.
     pub mean: f64,
@@ -20,7 +20,7 @@ pub struct Spread {
 }
 
 /// One command of robot 0 of rep 0 and how its generated path compares (Fig. 6).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CommandSummary {
     /// The words the robot heard.
     pub words: String,
@@ -44,7 +44,7 @@ pub struct CommandSummary {
 
 /// The verb model's results for one condition; the headline fields are means over robots
 /// (over reps, in the paper's one-robot scenarios), in metres where they are distances.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct VerbModelSummary {
     /// Mean end-effector error on trained commands (metres), averaged over robots.
     pub trained_error_m: Option<f64>,
