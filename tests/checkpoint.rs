@@ -50,7 +50,8 @@ fn variant(dir: &Path, file: &str, name: &str, edits: &[(&str, &str)]) -> PathBu
     path
 }
 
-/// The output files of a run folder (not its checkpoints), by name.
+/// The output files of a run folder (not its checkpoints), by name; without the command line
+/// in `provenance.json` and `report.html`, which names the folder and the flags.
 fn outputs(dir: &Path) -> BTreeMap<String, Vec<u8>> {
     std::fs::read_dir(dir)
         .unwrap()
@@ -58,7 +59,20 @@ fn outputs(dir: &Path) -> BTreeMap<String, Vec<u8>> {
         .filter(|e| e.file_type().unwrap().is_file())
         .map(|e| {
             let name = e.file_name().into_string().unwrap();
-            (name, std::fs::read(e.path()).unwrap())
+            let mut bytes = std::fs::read(e.path()).unwrap();
+            if name == "provenance.json" {
+                let mut p: serde_json::Value = serde_json::from_slice(&bytes).unwrap();
+                assert!(p["command"].is_array(), "{p}");
+                p["command"] = serde_json::Value::Null;
+                bytes = p.to_string().into_bytes();
+            } else if name == "report.html" {
+                let page = text(&bytes);
+                let command = page
+                    .find("<td>command line</td>")
+                    .expect("the command line");
+                bytes = page[..command].as_bytes().to_vec();
+            }
+            (name, bytes)
         })
         .collect()
 }
@@ -98,7 +112,9 @@ fn steps(dir: &Path) -> Vec<u64> {
 /// ones, and no summary.
 fn stopped_after(full: &Path, step: u64, into: &Path) {
     std::fs::create_dir_all(into.join("checkpoint")).unwrap();
-    std::fs::copy(full.join("runs.jsonl"), into.join("runs.jsonl")).unwrap();
+    for file in ["runs.jsonl", "provenance.json"] {
+        std::fs::copy(full.join(file), into.join(file)).unwrap();
+    }
     for entry in std::fs::read_dir(full.join("checkpoint")).unwrap() {
         let entry = entry.unwrap();
         let name = entry.file_name().into_string().unwrap();

@@ -12,8 +12,8 @@ use crate::experiment::{
 };
 use crate::physics::Physics;
 use crate::report::{
-    ForkedFrom, Progress, Provenance, RunLog, Unit, human_summary, prepare_output,
-    summarize_points, timing_line, write_outputs,
+    ForkedFrom, Progress, Provenance, RunLog, Unit, human_summary, prepare_output, read_provenance,
+    summarize_points, timing_line, write_outputs, write_provenance,
 };
 use crate::scenario::{self, AxisValue, Point, Setup};
 use std::io::IsTerminal;
@@ -186,6 +186,24 @@ pub(super) fn execute(job: Job) -> Result<(), Error> {
         }
     };
     let setups = setups(&points);
+    // Written as the run starts; a resumed run keeps the command that started it.
+    let kept = match &from {
+        Some(_) => read_provenance(&dir)?,
+        None => None,
+    };
+    let provenance = match kept {
+        Some(kept) => kept,
+        None => {
+            let made = Provenance {
+                motorlex: env!("CARGO_PKG_VERSION").to_owned(),
+                scenario: scenario.display().to_string(),
+                scenario_hash: format!("{:016x}", checkpoint::scenario_hash(&setups)),
+                command: std::env::args().collect(),
+            };
+            write_provenance(&dir, &made)?;
+            made
+        }
+    };
     let total = (setups.iter().map(|s| robot_iterations(s))).fold(0, u64::saturating_add);
     let repetitions: u64 = setups
         .iter()
@@ -281,12 +299,6 @@ pub(super) fn execute(job: Job) -> Result<(), Error> {
                 step: origin.step,
                 changes: origin.changes,
             });
-    let provenance = Provenance {
-        motorlex: env!("CARGO_PKG_VERSION").to_owned(),
-        scenario: scenario.display().to_string(),
-        scenario_hash: format!("{:016x}", checkpoint::scenario_hash(&setups)),
-        command: std::env::args().collect(),
-    };
     write_outputs(&dir, &report, &provenance)?;
     show(&human_summary(&report.summary));
     show(&format!(

@@ -286,8 +286,8 @@ pub fn prepare_output(dir: &Path) -> Result<(), Error> {
     }
 }
 
-/// Writes the results into `dir` (see [`prepare_output`]), `report.html` and
-/// `provenance.json` among them; `summary.json` comes last, written to a temporary name and
+/// Writes the results into `dir` (see [`prepare_output`]), `report.html` (showing
+/// `provenance`) among them; `summary.json` comes last, written to a temporary name and
 /// then renamed, so a folder with a `summary.json` holds a whole run.
 pub fn write_outputs(dir: &Path, report: &Report, provenance: &Provenance) -> Result<(), Error> {
     let (summary, curves) = (&report.summary, &report.curves);

@@ -73,16 +73,29 @@ fn curves(path: &Path) -> Result<Curves, Error> {
     Ok(curves)
 }
 
+/// The `provenance.json` of the run in `dir`; `None` where it has none.
+pub fn read_provenance(dir: &Path) -> Result<Option<Provenance>, Error> {
+    let path = dir.join("provenance.json");
+    if path.exists() {
+        json(&path).map(Some)
+    } else {
+        Ok(None)
+    }
+}
+
+/// Writes `provenance` as `dir/provenance.json`.
+pub fn write_provenance(dir: &Path, provenance: &Provenance) -> Result<(), Error> {
+    let path = dir.join("provenance.json");
+    let text =
+        serde_json::to_string_pretty(provenance).expect("provenance always serializes") + "\n";
+    fs::write(&path, text).map_err(|source| Error::Output { path, source })
+}
+
 /// Reads the run in `dir` and writes its `report.html` (atomically); returns its path.
 pub fn report_folder(dir: &Path) -> Result<PathBuf, Error> {
     let summary: Summary = json(&dir.join("summary.json"))?;
     let curves = curves(&dir.join("curves.csv"))?;
-    let provenance_path = dir.join("provenance.json");
-    let provenance: Option<Provenance> = if provenance_path.exists() {
-        Some(json(&provenance_path)?)
-    } else {
-        None
-    };
+    let provenance = read_provenance(dir)?;
     write_page(dir, &page(&summary, &curves, provenance.as_ref()))
 }
 

@@ -14,7 +14,7 @@ mod verbs;
 
 pub use comparison::{TestSummary, Unit as TestUnit};
 pub use files::{CheckedLog, RunLog, check_log, prepare_output, write_outputs};
-pub use folder::report_folder;
+pub use folder::{read_provenance, report_folder, write_provenance};
 pub use page::{Provenance, page};
 pub use population::{Moments, PhaseSpread, PopulationSummary, Quantiles, RobotRow};
 pub use progress::{Progress, Unit};

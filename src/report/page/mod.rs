@@ -1,5 +1,6 @@
 //! `report.html`: the paper's figures and tables from a run's outputs, on one self-contained
-//! page (inline SVG and CSS, no script, nothing fetched), and the run's provenance.
+//! page (inline SVG and CSS, nothing fetched; one small script only counts what is drawn),
+//! and the run's provenance.
 
 mod figures;
 mod paper;
@@ -637,6 +638,13 @@ fn conditions_section(
     vocabulary_section(out, conditions, tests, untested);
 }
 
+/// Counts, once the page is drawn, the figures and those whose SVG holds marks over an area
+/// (`data-figures`, `data-drawn` on the body), for a browser test to read.
+const SELF_CHECK: &str = "<script>(function(){var f=document.querySelectorAll('figure.figure'),d=0;\
+f.forEach(function(x){var s=x.querySelector('svg');if(!s)return;var b=s.getBBox();\
+var m=s.querySelectorAll('polyline,path,rect,circle,polygon,line').length;if(b.width>0&&b.height>0&&m>2)d++;});\
+document.body.setAttribute('data-figures',f.length);document.body.setAttribute('data-drawn',d);})();</script>\n";
+
 /// The whole page, from a run's summary, its curves and (where recorded) its provenance.
 pub fn page(summary: &Summary, curves: &Curves, provenance: Option<&Provenance>) -> String {
     let mut out = String::with_capacity(1 << 16);
@@ -739,6 +747,7 @@ pub fn page(summary: &Summary, curves: &Curves, provenance: Option<&Provenance>)
         ]);
     }
     table(&mut out, &["what", "value"], &rows);
+    out.push_str(SELF_CHECK);
     out.push_str("</body></html>\n");
     out
 }

@@ -1,0 +1,26 @@
+//! Helpers the command-line tests share.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+/// Runs the `motorlex` binary with `args`.
+pub fn motorlex(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_motorlex"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+/// Bytes as text, for messages.
+pub fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+/// Runs `run SCENARIO FLAGS --out OUT` and asserts that it succeeds.
+pub fn run_into(scenario: &str, flags: &[&str], out: &Path) {
+    let mut args = vec!["run", scenario];
+    args.extend_from_slice(flags);
+    args.extend(["--out", out.to_str().expect("a UTF-8 path")]);
+    let run = motorlex(&args);
+    assert_eq!(run.status.code(), Some(0), "{}", text(&run.stderr));
+}
