@@ -70,7 +70,7 @@ fn outputs(dir: &Path) -> BTreeMap<String, Vec<u8>> {
                 let command = page
                     .find("<td>command line</td>")
                     .expect("the command line");
-                bytes = page[..command].as_bytes().to_vec();
+                bytes = page.as_bytes()[..command].to_vec();
             }
             (name, bytes)
         })
