@@ -7,11 +7,12 @@
 
 mod common;
 
-use common::{run_into, text};
+use common::run_into;
+use std::fs::File;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
-use std::time::Duration;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
 
 /// Chromium's path: `MOTORLEX_CHROMIUM`, or the first of its usual names on `PATH`.
 fn chromium() -> Option<PathBuf> {
@@ -26,9 +27,22 @@ fn chromium() -> Option<PathBuf> {
         .find(|candidate| candidate.is_file())
 }
 
-/// Runs Chromium headless on `page` with `extra` flags; killed after a minute.
-fn browse(chromium: &Path, profile: &Path, page: &Path, extra: &[String]) -> Output {
-    let child = Command::new(chromium)
+/// What Chromium printed: its standard output (a dumped page) and its log.
+struct Browsed {
+    stdout: String,
+    log: String,
+}
+
+/// Runs Chromium headless on `page` with `extra` flags, in a process group of its own, its
+/// output into files (so that no helper holding a pipe keeps it waiting); the whole group is
+/// killed after a minute.
+fn browse(chromium: &Path, profile: &Path, page: &Path, extra: &[String]) -> Browsed {
+    use std::os::unix::process::CommandExt as _;
+    let (stdout, log) = (
+        profile.with_extension("stdout"),
+        profile.with_extension("log"),
+    );
+    let mut child = Command::new(chromium)
         .args([
             "--headless",
             "--no-sandbox",
@@ -38,6 +52,7 @@ fn browse(chromium: &Path, profile: &Path, page: &Path, extra: &[String]) -> Out
             "--disable-background-networking",
             "--disable-component-update",
             "--disable-sync",
+            "--disable-crash-reporter",
             "--hide-scrollbars",
             "--enable-logging=stderr",
             "--v=0",
@@ -45,23 +60,34 @@ fn browse(chromium: &Path, profile: &Path, page: &Path, extra: &[String]) -> Out
         .arg(format!("--user-data-dir={}", profile.display()))
         .args(extra)
         .arg(format!("file://{}", page.display()))
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
+        .stdin(Stdio::null())
+        .stdout(File::create(&stdout).unwrap())
+        .stderr(File::create(&log).unwrap())
+        .process_group(0)
         .spawn()
         .expect("chromium starts");
-    // Its output is read while it runs (a dumped page is larger than a pipe holds).
-    let pid = child.id();
-    let (done, finished) = std::sync::mpsc::channel();
-    std::thread::spawn(move || {
-        let _ = done.send(child.wait_with_output());
-    });
-    match finished.recv_timeout(Duration::from_secs(60)) {
-        Ok(output) => output.expect("chromium's output"),
-        Err(_) => {
-            let _ = Command::new("kill").args(["-9", &pid.to_string()]).status();
+    let deadline = Instant::now() + Duration::from_secs(60);
+    while child
+        .try_wait()
+        .expect("chromium can be waited for")
+        .is_none()
+    {
+        if Instant::now() > deadline {
+            let group = format!("-{}", child.id());
+            let _ = Command::new("kill").args(["-9", "--", &group]).status();
             panic!("chromium did not finish {} within a minute", page.display());
         }
+        std::thread::sleep(Duration::from_millis(50));
     }
+    Browsed {
+        stdout: std::fs::read_to_string(&stdout).unwrap_or_default(),
+        log: std::fs::read_to_string(&log).unwrap_or_default(),
+    }
+}
+
+/// The console messages in Chromium's log.
+fn console(log: &str) -> Vec<&str> {
+    log.lines().filter(|l| l.contains(":CONSOLE")).collect()
 }
 
 /// The value of attribute `name` of the body in a dumped DOM.
@@ -118,10 +144,18 @@ fn reports_open_in_chromium_with_every_figure_drawn() {
 
         let profile = dir.path().join(format!("profile-{name}"));
         let dump = browse(&chromium, &profile, &page, &["--dump-dom".to_owned()]);
-        let log = text(&dump.stderr);
-        let console: Vec<&str> = log.lines().filter(|l| l.contains(":CONSOLE")).collect();
-        assert!(console.is_empty(), "{name}: the console says {console:#?}");
-        let dom = text(&dump.stdout);
+        let messages = console(&dump.log);
+        assert!(
+            messages.is_empty(),
+            "{name}: the console says {messages:#?}"
+        );
+        let dom = dump.stdout;
+        assert!(
+            dom.contains("</html>"),
+            "{name}: no page dumped; {}",
+            dump.log
+        );
+        assert!(!dom.contains("data-errors=\""), "{name}: a script failed");
         assert_eq!(
             body_attribute(&dom, "data-figures"),
             Some(figures),
@@ -148,7 +182,7 @@ fn reports_open_in_chromium_with_every_figure_drawn() {
         assert!(
             size > 20_000,
             "{name}: screenshot of {size} bytes; {}",
-            text(&taken.stderr)
+            taken.log
         );
     }
 }

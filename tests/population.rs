@@ -522,12 +522,13 @@ fn robots_see_their_caregiver_come_and_go() {
 
 /// Both vocabulary conditions with another population line and `reps` repetitions.
 fn vocabulary_with(population: &str, reps: u32) -> Arc<Setup> {
-    let src = std::fs::read_to_string("scenarios/paper_vocabulary.ron")
-        .unwrap()
-        .replace(
-            "population: Population(robots: 1, caregivers: 1),",
-            population,
-        );
+    let src = std::fs::read_to_string("scenarios/paper_vocabulary.ron").unwrap();
+    let one = "population: Population(robots: 1, caregivers: 1),";
+    assert!(
+        src.contains(one),
+        "paper_vocabulary has one robot per repetition"
+    );
+    let src = src.replace(one, population);
     let mut setup =
         scenario::parse(Path::new("scenarios/vocabulary.ron"), &src).expect("valid scenario");
     setup.reps = reps;
@@ -585,6 +586,7 @@ fn conditions_are_tested_on_repetitions_not_on_robots_that_share_a_world() {
             .collect::<Vec<_>>(),
     )
     .unwrap();
+    // With this seed, counting the 30 robots as samples looks surer than the 5 repetitions.
     assert!(
         robots.p < total.p,
         "30 robots per condition would look surer than 5 repetitions: {} vs {}",

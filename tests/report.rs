@@ -154,4 +154,51 @@ fn a_folder_that_is_not_a_finished_run_is_refused() {
     )
     .unwrap();
     assert_refused(&out, "curves.csv:2:1: the mean and sd must be numbers");
+    fs::write(
+        out.join("curves.csv"),
+        "condition,iteration,reward_ma_mean,reward_ma_sd\nwords_only,1,0.5,0\n",
+    )
+    .unwrap();
+    assert_refused(
+        &out,
+        "words_only has 1 iterations, but summary.json says 300",
+    );
+    fs::write(
+        out.join("curves.csv"),
+        "condition,iteration,reward_ma_mean,reward_ma_sd\nother,1,0.5,0\n",
+    )
+    .unwrap();
+    assert_refused(&out, "no curve for words_only");
+    fs::write(out.join("curves.csv"), "cond,it\n").unwrap();
+    assert_refused(&out, "curves.csv:1:1: expected the header");
+}
+
+#[test]
+fn report_rebuilds_a_sweep_and_a_verb_model_byte_for_byte() {
+    let dir = tempfile::tempdir().unwrap();
+    for (name, scenario) in [
+        ("sweep", "scenarios/population_caregiver_load.ron"),
+        ("verbs", "scenarios/paper_verbs.ron"),
+    ] {
+        let out = dir.path().join(name);
+        run_into(scenario, &["--reps", "2"], &out);
+        let written = fs::read(out.join("report.html")).unwrap();
+        let rebuilt = motorlex(&["report", out.to_str().unwrap()]);
+        assert_eq!(rebuilt.status.code(), Some(0), "{}", text(&rebuilt.stderr));
+        assert!(
+            fs::read(out.join("report.html")).unwrap() == written,
+            "{name}: rebuilt differently"
+        );
+        let html = text(&written);
+        // Every id once: a sweep's points prefix theirs.
+        let mut ids: Vec<&str> = html
+            .split("id=\"")
+            .skip(1)
+            .filter_map(|s| s.split('"').next())
+            .collect();
+        let count = ids.len();
+        ids.sort_unstable();
+        ids.dedup();
+        assert_eq!(ids.len(), count, "{name}: an id used twice");
+    }
 }

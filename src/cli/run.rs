@@ -188,7 +188,10 @@ pub(super) fn execute(job: Job) -> Result<(), Error> {
     let setups = setups(&points);
     // Written as the run starts; a resumed run keeps the command that started it.
     let kept = match &from {
-        Some(_) => read_provenance(&dir)?,
+        Some(_) => read_provenance(&dir).unwrap_or_else(|e| {
+            eprintln!("{e}; recording this command's provenance instead");
+            None
+        }),
         None => None,
     };
     let provenance = match kept {
@@ -198,7 +201,9 @@ pub(super) fn execute(job: Job) -> Result<(), Error> {
                 motorlex: env!("CARGO_PKG_VERSION").to_owned(),
                 scenario: scenario.display().to_string(),
                 scenario_hash: format!("{:016x}", checkpoint::scenario_hash(&setups)),
-                command: std::env::args().collect(),
+                command: std::env::args_os()
+                    .map(|a| a.to_string_lossy().into_owned())
+                    .collect(),
             };
             write_provenance(&dir, &made)?;
             made

@@ -16,7 +16,7 @@ use serde::{Deserialize, Serialize};
 /// The independent unit that tests between conditions count as one sample.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
-pub enum Unit {
+pub enum TestUnit {
     /// One repetition: the mean over its robots.
     Repetition,
     /// The robots one caregiver attends for the whole run, in a world of one repetition.
@@ -24,10 +24,10 @@ pub enum Unit {
 }
 
 /// The unit of `setup`'s tests with `reps` repetitions, or why there is none.
-pub fn unit(setup: &Setup, reps: u32) -> Result<Unit, &'static str> {
+pub fn unit(setup: &Setup, reps: u32) -> Result<TestUnit, &'static str> {
     let population = &setup.population;
     if reps >= 2 {
-        return Ok(Unit::Repetition);
+        return Ok(TestUnit::Repetition);
     }
     if population.caregivers < 2 {
         return Err("one repetition with one caregiver: no independent units to test");
@@ -42,20 +42,22 @@ pub fn unit(setup: &Setup, reps: u32) -> Result<Unit, &'static str> {
             "one repetition whose robots share one table: caregiver groups are not independent",
         );
     }
-    Ok(Unit::CaregiverGroup)
+    Ok(TestUnit::CaregiverGroup)
 }
 
 /// The mean of `value` over each unit's robots, in unit order (`robots` in (rep, robot) order).
 pub fn unit_means(
     setup: &Setup,
-    unit: Unit,
+    unit: TestUnit,
     robots: &[RobotResult],
     value: impl Fn(&RobotResult) -> f64,
 ) -> Vec<f64> {
     let population = &setup.population;
     let key = |r: &RobotResult| match unit {
-        Unit::Repetition => r.id.rep as usize,
-        Unit::CaregiverGroup => attended_by(r.id.index, population.robots, population.caregivers),
+        TestUnit::Repetition => r.id.rep as usize,
+        TestUnit::CaregiverGroup => {
+            attended_by(r.id.index, population.robots, population.caregivers)
+        }
     };
     let units = robots.iter().map(|r| key(r) + 1).max().unwrap_or(0);
     let mut sums = vec![(0.0, 0u32); units];
@@ -82,7 +84,7 @@ pub struct TestSummary {
     /// Which test: `welch_t`.
     pub test: String,
     /// What one sample is: the mean of a repetition's robots, or of a caregiver's robots.
-    pub unit: Unit,
+    pub unit: TestUnit,
     /// Units of `a`.
     pub n_a: usize,
     /// Units of `b`.
@@ -120,7 +122,11 @@ const METRICS: [(&str, Measure); 3] = [
 
 /// Welch tests of every vocabulary measure between every pair of conditions (`conditions`:
 /// name and robots, in (rep, robot) order), on `unit`'s means.
-pub fn tests(setup: &Setup, unit: Unit, conditions: &[(&str, &[RobotResult])]) -> Vec<TestSummary> {
+pub fn tests(
+    setup: &Setup,
+    unit: TestUnit,
+    conditions: &[(&str, &[RobotResult])],
+) -> Vec<TestSummary> {
     let pair = |(lo, hi): (f64, f64)| [round(lo, 6), round(hi, 6)];
     let mut out = Vec::new();
     for (i, &(a, robots_a)) in conditions.iter().enumerate() {

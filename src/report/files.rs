@@ -345,10 +345,6 @@ pub fn write_outputs(dir: &Path, report: &Report, provenance: &Provenance) -> Re
         }
     }
 
-    let provenance_path = dir.join("provenance.json");
-    let text =
-        serde_json::to_string_pretty(provenance).expect("provenance always serializes") + "\n";
-    fs::write(&provenance_path, text).map_err(output_error(&provenance_path))?;
     write_page(dir, &page(summary, curves, Some(provenance)))?;
 
     let json = serde_json::to_string_pretty(summary).expect("a summary always serializes") + "\n";

@@ -2,7 +2,7 @@
 //! `report.html` written, for `motorlex report DIR`.
 
 use super::page::{Provenance, page};
-use super::summary::{Curves, Summary};
+use super::summary::{ConditionSummary, Curves, Summary};
 use crate::error::{Diagnostics, Error, Located};
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -47,6 +47,10 @@ fn curves(path: &Path) -> Result<Curves, Error> {
             message: message.to_owned(),
         }]))
     };
+    let header = "condition,iteration,reward_ma_mean,reward_ma_sd";
+    if text.lines().next() != Some(header) {
+        return Err(bad(1, &format!("expected the header {header}")));
+    }
     for (i, row) in text.lines().enumerate().skip(1) {
         // The name may hold commas (a sweep point's label does not, a condition's cannot),
         // so the numbers are read from the right.
@@ -83,31 +87,86 @@ pub fn read_provenance(dir: &Path) -> Result<Option<Provenance>, Error> {
     }
 }
 
-/// Writes `provenance` as `dir/provenance.json`.
+/// Writes `provenance` as `dir/provenance.json`, through a temporary file renamed into place.
 pub fn write_provenance(dir: &Path, provenance: &Provenance) -> Result<(), Error> {
-    let path = dir.join("provenance.json");
-    let text =
-        serde_json::to_string_pretty(provenance).expect("provenance always serializes") + "\n";
-    fs::write(&path, text).map_err(|source| Error::Output { path, source })
+    let text = serde_json::to_string_pretty(provenance).expect("provenance always serializes");
+    write_atomically(dir, "provenance.json", &(text + "\n")).map(|_| ())
+}
+
+/// Refuses curves that are not one per condition (per sweep point) of the summary, each of
+/// its condition's length.
+fn check_curves(path: &Path, summary: &Summary, curves: &Curves) -> Result<(), Error> {
+    let blocks: Vec<(String, &[ConditionSummary])> = if summary.points.is_empty() {
+        vec![(String::new(), &summary.conditions)]
+    } else {
+        summary
+            .points
+            .iter()
+            .map(|p| {
+                let values: Vec<String> = p
+                    .parameters
+                    .0
+                    .iter()
+                    .map(|(f, v)| format!("{f}={v}"))
+                    .collect();
+                (format!("[{}]", values.join(" ")), p.conditions.as_slice())
+            })
+            .collect()
+    };
+    for (label, conditions) in blocks {
+        for c in conditions {
+            let name = format!("{}{label}", c.name);
+            let curve = curves
+                .names
+                .iter()
+                .position(|n| *n == name)
+                .map(|k| &curves.curves[k]);
+            match curve {
+                Some(curve) if curve.len() == c.iterations as usize => {}
+                Some(curve) => {
+                    return Err(Error::Usage(format!(
+                        "{}: {name} has {} iterations, but summary.json says {}",
+                        path.display(),
+                        curve.len(),
+                        c.iterations
+                    )));
+                }
+                None => {
+                    return Err(Error::Usage(format!(
+                        "{}: no curve for {name}, a condition of summary.json",
+                        path.display()
+                    )));
+                }
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Reads the run in `dir` and writes its `report.html` (atomically); returns its path.
 pub fn report_folder(dir: &Path) -> Result<PathBuf, Error> {
     let summary: Summary = json(&dir.join("summary.json"))?;
-    let curves = curves(&dir.join("curves.csv"))?;
+    let curves_path = dir.join("curves.csv");
+    let curves = curves(&curves_path)?;
+    check_curves(&curves_path, &summary, &curves)?;
     let provenance = read_provenance(dir)?;
     write_page(dir, &page(&summary, &curves, provenance.as_ref()))
 }
 
 /// Writes `html` as `dir/report.html`, through a temporary file renamed into place.
 pub fn write_page(dir: &Path, html: &str) -> Result<PathBuf, Error> {
-    let path = dir.join("report.html");
-    let tmp = dir.join(".report.html.tmp");
+    write_atomically(dir, "report.html", html)
+}
+
+/// Writes `text` as `dir/name` through `dir/.name.tmp`, renamed into place; returns the path.
+fn write_atomically(dir: &Path, name: &str, text: &str) -> Result<PathBuf, Error> {
+    let path = dir.join(name);
+    let tmp = dir.join(format!(".{name}.tmp"));
     let failed = |path: &Path| {
         let path = path.to_owned();
         move |source| Error::Output { path, source }
     };
-    fs::write(&tmp, html).map_err(failed(&tmp))?;
+    fs::write(&tmp, text).map_err(failed(&tmp))?;
     fs::rename(&tmp, &path).map_err(failed(&path))?;
     Ok(path)
 }

@@ -12,7 +12,7 @@ mod text;
 mod verb_plot;
 mod verbs;
 
-pub use comparison::{TestSummary, Unit as TestUnit};
+pub use comparison::{TestSummary, TestUnit};
 pub use files::{CheckedLog, RunLog, check_log, prepare_output, write_outputs};
 pub use folder::{read_provenance, report_folder, write_provenance};
 pub use page::{Provenance, page};

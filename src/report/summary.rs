@@ -210,6 +210,8 @@ pub struct ForkedFrom {
 pub struct PointSummary {
     /// The value of every swept field.
     pub parameters: Parameters,
+    /// Repetitions per condition at this point (a sweep may vary them).
+    pub reps: u32,
     /// One entry per condition, as in a run without a sweep.
     pub conditions: Vec<ConditionSummary>,
     /// Welch tests between every pair of conditions, on independent units.
@@ -455,6 +457,7 @@ pub fn summarize_points(
             .extend(point.robots.into_iter().map(|(n, rows)| (tag(&n), rows)));
         report.summary.points.push(PointSummary {
             parameters: Parameters(parameters.to_vec()),
+            reps: setup.reps,
             conditions: point.summary.conditions,
             tests: point.summary.tests,
             untested: point.summary.untested,

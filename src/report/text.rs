@@ -1,6 +1,6 @@
 //! The human summary printed by `motorlex run`.
 
-use super::comparison::{TestSummary, Unit};
+use super::comparison::{TestSummary, TestUnit};
 use super::population::PopulationSummary;
 use super::summary::{ConditionSummary, Dist, Summary};
 use super::verbs::VerbModelSummary;
@@ -242,8 +242,8 @@ fn write_tests(out: &mut String, tests: &[TestSummary]) {
         |ci: Option<[f64; 2]>| ci.map_or("-".to_owned(), |[lo, hi]| format!("[{lo:.2}, {hi:.2}]"));
     for t in tests {
         let unit = match t.unit {
-            Unit::Repetition => "repetitions",
-            Unit::CaregiverGroup => "caregiver groups",
+            TestUnit::Repetition => "repetitions",
+            TestUnit::CaregiverGroup => "caregiver groups",
         };
         let number = |v: Option<f64>| v.map_or("-".to_owned(), |v| format!("{v:.2}"));
         let _ = writeln!(

@@ -209,7 +209,7 @@ pub fn words_figure(title: &str, verbs: &VerbModelSummary) -> String {
                             x + w <= a || a + aw <= x || y + h <= b || b + ah <= y
                         })
                 };
-                let x = (px + 4).clamp(0, 800 - w);
+                let x = (px + 4).min(800 - w).max(0);
                 let spot = (0..40)
                     .map(|i| {
                         let step = (i + 1) / 2 * 9;

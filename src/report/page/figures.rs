@@ -22,9 +22,9 @@ pub const PALETTE: [RGBColor; 10] = [
     RGBColor(23, 190, 207),
 ];
 
-/// The colour of series `k`, and whether it is drawn dashed (the second round of colours).
+/// The colour of series `k`, and whether it is drawn dashed (every series past the tenth).
 pub fn series_style(k: usize) -> (RGBColor, bool) {
-    (PALETTE[k % PALETTE.len()], k / PALETTE.len() % 2 == 1)
+    (PALETTE[k % PALETTE.len()], k >= PALETTE.len())
 }
 
 /// `colour` as CSS.

@@ -83,11 +83,9 @@ pub fn rows(summary: &Summary) -> Vec<Row> {
                     format!("{:.2}", a.vocabulary.verbs.mean),
                 ));
             }
-            if let Some(t) = summary
-                .tests
-                .iter()
-                .find(|t| t.metric == "vocabulary.total")
-            {
+            if let Some(t) = summary.tests.iter().find(|t| {
+                t.metric == "vocabulary.total" && t.a == "words_only" && t.b == "words_and_actions"
+            }) {
                 rows.push(row(
                     "t-test of the vocabulary (Fig. 7)",
                     "p < 0.001",
