@@ -58,14 +58,21 @@ pub(super) fn reward_section(
         y_label: &y_label,
     };
     let robots = c.population.robots;
-    let over = if robots as u64 == u64::from(reps) {
-        format!("{reps} repetitions")
+    let spread = if robots <= 1 {
+        "(no band: one robot in one repetition)".to_owned()
+    } else if robots as u64 == u64::from(reps) {
+        format!("with a band of one standard deviation across {reps} repetitions")
     } else {
-        format!("{robots} robots of {reps} repetition(s)")
+        let of = if reps == 1 {
+            "one repetition".to_owned()
+        } else {
+            format!("{reps} repetitions")
+        };
+        format!("with a band of one standard deviation across {robots} robots of {of}")
     };
     let svg = figures::reward(&band, &absences(c), &changes, &converged);
     let caption = format!(
-        "Fig. 5 ({}): mean moving-average reward (blue line) with a band of one standard deviation across {over}. Grey: the caregiver is away; grey lines: the caregiver leaves or comes back; red dashed lines: where each phase's mean curve converges (first reaches 90 % of the phase's final value from its low point).",
+        "Fig. 5 ({}): mean moving-average reward (blue line) {spread}. Grey: the caregiver is away; grey lines: the caregiver leaves or comes back; red dashed lines: where each phase's mean curve converges (first reaches 90 % of the phase's final value from its low point).",
         escape(&c.name)
     );
     figure(out, &format!("{id}reward-{}", c.name), &svg, &caption);
