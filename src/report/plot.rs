@@ -3,12 +3,17 @@
 use super::summary::{Curves, Summary};
 use plotters::prelude::*;
 
-const COLOURS: [RGBColor; 6] = [
+/// Ten colours no two of which are alike (Tableau's ten), for series in every figure.
+pub(super) const PALETTE: [RGBColor; 10] = [
     RGBColor(31, 119, 180),
-    RGBColor(214, 39, 40),
-    RGBColor(44, 160, 44),
-    RGBColor(148, 103, 189),
     RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
     RGBColor(23, 190, 207),
 ];
 
@@ -53,7 +58,7 @@ pub fn reward_figure(summary: &Summary, curves: &Curves) -> String {
                 .y_desc("reward (moving average)")
                 .draw()?;
             for (k, (name, curve)) in curves.names.iter().zip(&curves.curves).enumerate() {
-                let colour = COLOURS[k % COLOURS.len()];
+                let colour = PALETTE[k % PALETTE.len()];
                 let points = curve
                     .iter()
                     .enumerate()

@@ -3,24 +3,10 @@
 //! measures against a swept axis. Legends are the page's, beside each figure, so that none
 //! covers a curve.
 
-use super::super::plot::tick_label;
+use super::super::plot::{PALETTE, tick_label};
 use plotters::prelude::*;
 
 type Drawn = Result<(), Box<dyn std::error::Error>>;
-
-/// Ten colours no two of which are alike (Tableau's ten); series past the tenth are dashed.
-pub const PALETTE: [RGBColor; 10] = [
-    RGBColor(31, 119, 180),
-    RGBColor(255, 127, 14),
-    RGBColor(44, 160, 44),
-    RGBColor(214, 39, 40),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-    RGBColor(227, 119, 194),
-    RGBColor(127, 127, 127),
-    RGBColor(188, 189, 34),
-    RGBColor(23, 190, 207),
-];
 
 /// The colour of series `k`, and whether it is drawn dashed (every series past the tenth).
 pub fn series_style(k: usize) -> (RGBColor, bool) {
