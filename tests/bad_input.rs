@@ -3,16 +3,12 @@
 //! thousand mutants of the bundled scenarios, none of which may panic, each rejection located
 //! in its file.
 
+mod common;
+
+use common::motorlex;
+
 use motorlex::scenario;
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn motorlex(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_motorlex"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
 
 /// One row of `tests/bad/expected.tsv`: kind, file, `LINE:COL` (scenarios) and what the
 /// message must contain.

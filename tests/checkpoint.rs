@@ -2,21 +2,14 @@
 //! by SIGKILL at random moments), damaged checkpoints passed over, mismatched ones refused,
 //! `fork` with changed fields, and `--force`.
 
+mod common;
+
+use common::{motorlex, text};
+
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
-
-fn motorlex(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_motorlex"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
 
 fn ok(args: &[&str]) -> Output {
     let out = motorlex(args);

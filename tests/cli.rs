@@ -1,19 +1,12 @@
 //! The command line as users meet it: outputs, determinism across thread counts, and every
 //! kind of bad input (exit code 2, `PATH:LINE:COL: message`, no panic, no output folder).
 
+mod common;
+
+use common::{motorlex, text};
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn motorlex(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_motorlex"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
+use std::process::Command;
 
 /// Runs `run SCENARIO FLAGS --out OUT`, asserts that it succeeds, and returns its
 /// `summary.json`.

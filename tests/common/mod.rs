@@ -1,4 +1,5 @@
-//! Helpers the command-line tests share.
+//! Helpers the command-line tests share (each test binary uses a part of them).
+#![allow(dead_code)]
 
 use std::path::Path;
 use std::process::{Command, Output};
