@@ -569,23 +569,11 @@ fn conditions_are_tested_on_repetitions_not_on_robots_that_share_a_world() {
     let means = group_means(&results, |r| r.id.rep);
     let welch = motorlex::stats::welch(&means[0], &means[1]).unwrap();
     assert_eq!(total.p, welch.p, "the test runs on the repetitions' means");
-    let robots = motorlex::stats::welch(
-        &summary.conditions[0]
-            .vocabulary
-            .total
-            .per_robot
-            .iter()
-            .map(|&v| f64::from(v))
-            .collect::<Vec<_>>(),
-        &summary.conditions[1]
-            .vocabulary
-            .total
-            .per_robot
-            .iter()
-            .map(|&v| f64::from(v))
-            .collect::<Vec<_>>(),
-    )
-    .unwrap();
+    let per_robot = |c: usize| -> Vec<f64> {
+        let total = &summary.conditions[c].vocabulary.total;
+        total.per_robot.iter().map(|&v| f64::from(v)).collect()
+    };
+    let robots = motorlex::stats::welch(&per_robot(0), &per_robot(1)).unwrap();
     // With this seed, counting the 30 robots as samples looks surer than the 5 repetitions.
     assert!(
         robots.p < total.p,

@@ -8,6 +8,9 @@ use plotters::prelude::*;
 
 type Drawn = Result<(), Box<dyn std::error::Error>>;
 
+/// A figure's whole drawing area.
+type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
+
 /// The colour of series `k`, and whether it is drawn dashed (every series past the tenth).
 pub fn series_style(k: usize) -> (RGBColor, bool) {
     (PALETTE[k % PALETTE.len()], k >= PALETTE.len())
@@ -22,10 +25,7 @@ const GREY: RGBColor = RGBColor(110, 110, 110);
 const FONT: &str = "sans-serif";
 
 /// Draws into an SVG string of `size` pixels.
-fn svg(
-    size: (u32, u32),
-    draw: impl FnOnce(&DrawingArea<SVGBackend, plotters::coord::Shift>) -> Drawn,
-) -> String {
+fn svg(size: (u32, u32), draw: impl FnOnce(&Area) -> Drawn) -> String {
     let mut out = String::new();
     {
         let root = SVGBackend::with_string(&mut out, size).into_drawing_area();
@@ -47,6 +47,18 @@ fn decimals_for(range: f64) -> usize {
     } else {
         ((-step.log10()).ceil() as usize).min(4)
     }
+}
+
+/// Writes `text` centred under the backend point `(x, y)`, `gap` pixels below it, at `size`
+/// pixels (its width estimated at about half the size per character).
+fn label_below(root: &Area, (x, y): (i32, i32), gap: i32, text: &str, size: u32) -> Drawn {
+    let width = (size as i32 / 2 + 1) * text.chars().count() as i32;
+    root.draw(&Text::new(
+        text.to_owned(),
+        (x - width / 2, y + gap),
+        (FONT, size),
+    ))?;
+    Ok(())
 }
 
 /// A mean curve with its spread, as the reward figure draws it.
@@ -211,13 +223,7 @@ pub fn vocabulary(bars: &[VocabularyBar]) -> String {
                 PathElement::new([(x + 0.42, lo), (x + 0.58, lo)], BLACK.stroke_width(2)),
                 PathElement::new([(x + 0.42, hi), (x + 0.58, hi)], BLACK.stroke_width(2)),
             ])?;
-            let (px, py) = chart.backend_coord(&(x + 0.5, 0.0));
-            let width = 7 * b.name.len() as i32;
-            root.draw(&Text::new(
-                b.name.to_owned(),
-                (px - width / 2, py + 8),
-                (FONT, 13),
-            ))?;
+            label_below(root, chart.backend_coord(&(x + 0.5, 0.0)), 8, b.name, 13)?;
         }
         Ok(())
     })
@@ -250,13 +256,7 @@ pub fn histogram(bins: &[(String, f64)], x_label: &str, y_label: &str) -> String
                 PALETTE[0].filled(),
             )])?;
             if i % every == 0 {
-                let (px, py) = chart.backend_coord(&(x + 0.5, 0.0));
-                let width = 6 * label.len() as i32;
-                root.draw(&Text::new(
-                    label.clone(),
-                    (px - width / 2, py + 6),
-                    (FONT, 11),
-                ))?;
+                label_below(root, chart.backend_coord(&(x + 0.5, 0.0)), 6, label, 11)?;
             }
         }
         Ok(())
@@ -290,13 +290,7 @@ pub fn sweep(axis: &[String], series: &[(String, Vec<Option<f64>>)], y_label: &s
             .y_label_formatter(&|y| tick_label(*y, decimals))
             .draw()?;
         for (i, value) in axis.iter().enumerate() {
-            let (px, py) = chart.backend_coord(&(i as f64, lo));
-            let width = 6 * value.len() as i32;
-            root.draw(&Text::new(
-                value.clone(),
-                (px - width / 2, py + 8),
-                (FONT, 12),
-            ))?;
+            label_below(root, chart.backend_coord(&(i as f64, lo)), 8, value, 12)?;
         }
         for (k, (_, values)) in series.iter().enumerate() {
             let (colour, dashed) = series_style(k);
