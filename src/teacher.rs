@@ -8,7 +8,8 @@ use crate::bandit::ContextualBandit;
 use crate::caregiver::{Caregiving, Label};
 use crate::lexicon::{Gesture, WordId, WordSet};
 use crate::robot::{AffordanceNet, Arm, NamingNet};
-use crate::scenario::Sight;
+use crate::scenario::{Setup, Sight};
+use serde::{Deserialize, Serialize};
 
 /// Lowest naming score (its perceptron's output, trained toward 1) at which a robot takes a
 /// word to name an object.
@@ -29,8 +30,8 @@ pub struct Knowledge<'a> {
 }
 
 /// A robot caregiver's word-to-object and object-to-word mappings and its verbs, fixed when
-/// it stops learning.
-#[derive(Clone, Debug, PartialEq)]
+/// it stops learning; the default knows no word.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Teacher {
     /// Its word for each object, by object index.
     names: Vec<Option<WordId>>,
@@ -96,6 +97,18 @@ impl Teacher {
             meanings,
             verbs: verbs.map(|v| knowledge.lexicon.contains(v).then_some(v)),
         }
+    }
+
+    /// The teacher a robot with `knowledge` makes in a world of `setup`.
+    pub fn of(setup: &Setup, knowledge: &Knowledge) -> Self {
+        let words = setup.dictionary.len();
+        Self::new(
+            knowledge,
+            &setup.sight,
+            setup.needs.len(),
+            words,
+            setup.verbs,
+        )
     }
 
     /// Its word for object `object`, if it has one.

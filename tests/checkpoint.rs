@@ -433,15 +433,19 @@ fn a_checkpoint_goes_on_only_with_the_log_it_was_taken_with() {
             s(out),
             "--checkpoint-every",
             "100",
+            "--checkpoint-keep",
+            "all",
         ]);
     };
     let (first, other) = (dir.path().join("first"), dir.path().join("other"));
     run(&first, "1");
     run(&other, "2");
-    let last = *steps(&first).last().unwrap();
+    // The last checkpoint but one: the last is taken once every world has ended.
+    let kept = steps(&first);
+    let last = kept[kept.len() - 2];
     assert!(
         last > 300,
-        "the last checkpoint comes after the first point ended"
+        "the last checkpoint but one comes after the first point ended"
     );
     let refused = |folder: &Path| {
         let out = motorlex(&["resume", s(folder)]);
@@ -720,7 +724,12 @@ fn a_fork_refuses_what_cannot_change_and_says_why() {
     refused(
         "60",
         "robot.h=2",
-        "no checkpoint at step 60 (kept: 50, 100, 150, 200, 250)",
+        "no checkpoint at step 60 (kept: 50, 100, 150, 200, 250, 300)",
+    );
+    refused(
+        "300",
+        "robot.h=2",
+        "every world had ended by step 300, the run's last checkpoint",
     );
     refused(
         "50",

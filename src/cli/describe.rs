@@ -94,6 +94,18 @@ pub(super) fn describe(setup: &Setup) -> String {
             .collect::<Vec<_>>()
             .join(", "),
     );
+    if let Some(tutors) = &setup.tutors {
+        out += &format!(
+            "  caregivers: robots of an earlier run ({}, point {}, condition {}), {}\n",
+            tutors.checkpoint.display(),
+            tutors.point,
+            tutors.condition,
+            match tutors.rep {
+                Some(rep) => format!("robot i of its repetition {rep} for every repetition"),
+                None => "robot i of each repetition for the same repetition".to_owned(),
+            }
+        );
+    }
     if let Some(groups) = &setup.groups {
         // The groups as the scenario lists them, for the fields each sets.
         let listed = &setup.population;

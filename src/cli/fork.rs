@@ -140,6 +140,13 @@ pub(super) fn prepare(
         )));
     };
     let mut from = checkpoint::read(&found.path)?;
+    if (from.state.jobs.iter()).all(|j| matches!(j.progress, Progress::Done(_))) {
+        return Err(Error::Usage(format!(
+            "{}: every world had ended by step {at}, the run's last checkpoint: a fork from it \
+             would change nothing; fork from an earlier one",
+            folder.display()
+        )));
+    }
     let spec = from.header.run.clone();
     run::points_of(&spec, &found.path, from.header.scenario_hash)?;
     let mut scenario = scenario::syntax(&spec.scenario, &spec.source)?;
@@ -158,7 +165,7 @@ pub(super) fn prepare(
         Error::Usage(format!("with {}: {}", sets.join(" "), problems.join("; ")))
     };
     let mut points = scenario::plan(&spec.scenario, &source).map_err(changed)?;
-    run::override_points(&mut points, spec.seed, spec.reps, spec.physics);
+    run::override_points(&mut points, spec.seed, spec.reps, spec.physics)?;
     run::fits(&points, (&spec.scenario, &source), threads, true)?;
     // A caregiver carries its condition's presence schedule: the changed one replaces it.
     for job in &mut from.state.jobs {

@@ -260,7 +260,7 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
             let threads = threads_of(threads)?;
             let source = scenario::read(&scenario)?;
             let mut points = scenario::plan(&scenario, &source)?;
-            run::override_points(&mut points, seed, reps, physics);
+            run::override_points(&mut points, seed, reps, physics)?;
             let name = points
                 .first()
                 .map(|p| p.setup.name.clone())

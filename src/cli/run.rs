@@ -41,31 +41,41 @@ pub(super) struct Job {
     pub replay: Option<u32>,
 }
 
-/// Applies the command line's `--seed`, `--reps` and `--physics` to every point.
+/// Applies the command line's `--seed`, `--reps` and `--physics` to every point; refused
+/// where `--reps` asks for more repetitions than robot caregivers of an earlier run cover.
 pub(super) fn override_points(
     points: &mut [Point],
     seed: Option<u64>,
     reps: Option<u32>,
     physics: Option<Physics>,
-) {
+) -> Result<(), Error> {
     for point in points {
         if let Some(seed) = seed {
             point.setup.seed = seed;
         }
         if let Some(reps) = reps {
+            if let Some(tutors) = point.setup.tutors.as_ref().filter(|t| reps > t.max_reps()) {
+                return Err(Error::Usage(format!(
+                    "--reps {reps}: the robot caregivers' run ({}) has {} repetitions, one for \
+                     each repetition taught (or set caregiver.robot.rep)",
+                    tutors.checkpoint.display(),
+                    tutors.reps
+                )));
+            }
             point.setup.reps = reps;
         }
         if let Some(physics) = physics {
             point.setup.robot.physics = physics;
         }
     }
+    Ok(())
 }
 
 /// The points of the run `spec` describes, compiled again; refused unless they are what the
 /// checkpoint at `path` (whose header has `hash`) was taken from.
 pub(super) fn points_of(spec: &RunSpec, path: &Path, hash: u64) -> Result<Vec<Point>, Error> {
     let mut points = scenario::plan(&spec.scenario, &spec.source)?;
-    override_points(&mut points, spec.seed, spec.reps, spec.physics);
+    override_points(&mut points, spec.seed, spec.reps, spec.physics)?;
     if checkpoint::scenario_hash(&setups(&points)) != hash {
         return Err(CheckpointError::OtherScenario {
             path: path.to_owned(),

@@ -5,10 +5,8 @@
 use super::{Batch, Finished, WorldResults};
 use crate::lexicon::{WordId, WordKind};
 use crate::scenario::Setup;
-use crate::teacher::{Knowledge, Teacher};
-use crate::world::{
-    Affordance, CaredBy, CaregiverId, Lexicon, Memory, Naming, Repertoire, RobotId, Tutor,
-};
+use crate::teacher::Teacher;
+use crate::world::{CaredBy, CaregiverId, Lexicon, RobotId, Tutor};
 use bevy_ecs::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, BTreeSet};
@@ -73,15 +71,14 @@ pub(super) fn run_generations(
         let learned = learned(setup, batch.world_mut());
         let mut results = batch.finish();
         for robot in &mut results.robots {
-            let Some(Learned {
-                caregiver,
-                teacher: mind,
-                others,
-            }) = learned.get(&robot.id)
-            else {
+            let Some(Learned { caregiver, others }) = learned.get(&robot.id) else {
                 continue;
             };
-            let teacher = teachers.get(&(robot.id.rep, *caregiver));
+            let mind = &robot.teacher;
+            let teacher = match teachers.get(&(robot.id.rep, *caregiver)) {
+                Some(teacher) => Some(teacher),
+                None => (setup.tutors.as_ref()).and_then(|t| t.of(robot.id.rep, *caregiver)),
+            };
             let gestures = &setup.conditions[condition].gestures;
             robot.lineage = Some(Lineage {
                 names: mind.names().to_vec(),
@@ -107,20 +104,18 @@ pub(super) fn run_generations(
             reps: reps.clone(),
             batch: &results,
         });
-        out.push((point, results));
-        teachers = learned
-            .into_iter()
-            .map(|(id, l)| ((id.rep, id.index), Arc::new(l.teacher)))
+        teachers = (results.robots.iter())
+            .map(|r| ((r.id.rep, r.id.index), Arc::new(r.teacher.clone())))
             .collect();
+        out.push((point, results));
     }
     out
 }
 
-/// A robot of a finished generation: the caregiver attending it last, the teacher it makes,
-/// and the words of its lexicon that are neither real names nor verbs.
+/// A robot of a finished generation: the caregiver attending it last, and the words of its
+/// lexicon that are neither real names nor verbs.
 struct Learned {
     caregiver: u32,
-    teacher: Teacher,
     others: u32,
 }
 
@@ -142,7 +137,8 @@ fn seat(world: &mut World, teachers: &BTreeMap<(u32, u32), Arc<Teacher>>) {
     }
 }
 
-/// What every robot of `world` learned.
+/// Every robot of `world`: the caregiver attending it last, and the words of its lexicon
+/// that are neither real names nor verbs.
 fn learned(setup: &Setup, world: &mut World) -> BTreeMap<RobotId, Learned> {
     let caregivers: BTreeMap<Entity, u32> = world
         .query::<(Entity, &CaregiverId)>()
@@ -150,47 +146,17 @@ fn learned(setup: &Setup, world: &mut World) -> BTreeMap<RobotId, Learned> {
         .map(|(e, id)| (e, id.index))
         .collect();
     world
-        .query::<(
-            &RobotId,
-            &CaredBy,
-            &Memory,
-            &Repertoire,
-            &Lexicon,
-            &Affordance,
-            &Naming,
-        )>()
+        .query::<(&RobotId, &CaredBy, &Lexicon)>()
         .iter(world)
-        .map(
-            |(id, cared_by, memory, repertoire, lexicon, affordance, naming)| {
-                let knowledge = Knowledge {
-                    memory: &memory.0,
-                    arms: &repertoire.0,
-                    lexicon: &lexicon.0,
-                    affordance: &affordance.0,
-                    naming: &naming.0,
-                };
-                let words = setup.dictionary.len();
-                let teacher = Teacher::new(
-                    &knowledge,
-                    &setup.sight,
-                    setup.needs.len(),
-                    words,
-                    setup.verbs,
-                );
-                let others = (lexicon.0.iter())
-                    .filter(|&w| setup.dictionary.kind(w) == WordKind::Proto)
-                    .count() as u32;
-                let caregiver = *caregivers
-                    .get(&cared_by.0)
-                    .expect("every robot's caregiver is a caregiver of its world");
-                let learned = Learned {
-                    caregiver,
-                    teacher,
-                    others,
-                };
-                (*id, learned)
-            },
-        )
+        .map(|(id, cared_by, lexicon)| {
+            let others = (lexicon.0.iter())
+                .filter(|&w| setup.dictionary.kind(w) == WordKind::Proto)
+                .count() as u32;
+            let caregiver = *caregivers
+                .get(&cared_by.0)
+                .expect("every robot's caregiver is a caregiver of its world");
+            (*id, Learned { caregiver, others })
+        })
         .collect()
 }
 
@@ -284,6 +250,7 @@ mod tests {
                     teacher_words: None,
                     teacher_verbs: None,
                 }),
+                teacher: Teacher::default(),
             })
             .collect();
         WorldResults {

@@ -9,10 +9,11 @@ use crate::bandit::Context;
 use crate::lexicon::WordKind;
 use crate::robot::Arm;
 use crate::scenario::Setup;
+use crate::teacher::{Knowledge, Teacher};
 use crate::verbs::{Measures, Trial, measure};
 use crate::world::{
-    Acquired, Attention, CaregiverId, Clock, History, Lexicon, Memory, Repertoire, RobotId, Step,
-    Trials, Verbs, Waits,
+    Acquired, Affordance, Attention, CaregiverId, Clock, History, Lexicon, Memory, Naming,
+    Repertoire, RobotId, Step, Trials, Verbs, Waits,
 };
 use bevy_ecs::prelude::*;
 use rayon::prelude::*;
@@ -81,6 +82,8 @@ pub struct RobotResult {
     pub verb_model: Option<VerbResult>,
     /// How it speaks against its teacher, where the scenario has generations.
     pub lineage: Option<Lineage>,
+    /// What it learned, as the caregiver it would make for a later run or generation.
+    pub teacher: Teacher,
 }
 
 /// What a robot's verb model heard and how its test phase went.
@@ -180,10 +183,29 @@ fn collect_robots(setup: &Setup, world: &mut World) -> Vec<RobotResult> {
             &mut Acquired,
             &Memory,
             &Repertoire,
+            &Affordance,
+            &Naming,
         )>()
         .iter_mut(world)
         .map(
-            |(id, mut history, waits, lexicon, mut acquired, memory, repertoire)| {
+            |(
+                id,
+                mut history,
+                waits,
+                lexicon,
+                mut acquired,
+                memory,
+                repertoire,
+                affordance,
+                naming,
+            )| {
+                let knowledge = Knowledge {
+                    memory: &memory.0,
+                    arms: &repertoire.0,
+                    lexicon: &lexicon.0,
+                    affordance: &affordance.0,
+                    naming: &naming.0,
+                };
                 let count = |f: fn(WordKind) -> bool| {
                     lexicon
                         .0
@@ -213,6 +235,7 @@ fn collect_robots(setup: &Setup, world: &mut World) -> Vec<RobotResult> {
                     }),
                     verb_model: None,
                     lineage: None,
+                    teacher: Teacher::of(setup, &knowledge),
                 }
             },
         )

@@ -132,12 +132,13 @@ enum Job {
 pub struct Stretches<'a, E> {
     /// Steps in a stretch, at least 1.
     pub every: u64,
-    /// Hears the experiment's state after every stretch but the last.
+    /// Hears the experiment's state after every stretch, the last one (every world ended)
+    /// included.
     pub save: &'a mut dyn FnMut(&StateView) -> Result<(), E>,
 }
 
 /// Runs every condition of every point as [`super::run_points`] does, in stretches of
-/// `stretches.every` steps, from the start or from `from`; `finished` hears of each world as
+/// `stretches.every` steps, from the start or from `from`, and hears the state after each; `finished` hears of each world as
 /// it ends, in the order the worlds are dealt out (worlds that had ended in `from` are not
 /// heard of again).
 pub fn run_in_stretches<E: std::error::Error + 'static>(
@@ -229,10 +230,8 @@ pub fn run_in_stretches<E: std::error::Error + 'static>(
             }
         }
         step = until;
-        if worlds.iter().any(|w| matches!(w, Job::Running(_))) {
-            let state = pool.install(|| view_of(step, &plan, &mut worlds));
-            (stretches.save)(&state).map_err(StretchError::Save)?;
-        }
+        let state = pool.install(|| view_of(step, &plan, &mut worlds));
+        (stretches.save)(&state).map_err(StretchError::Save)?;
     }
     let batches = plan
         .into_iter()

@@ -384,6 +384,7 @@ mod tests {
                 table: None,
                 verb_model: None,
                 lineage: None,
+                teacher: Default::default(),
             })
             .collect();
         let point = Point {

@@ -12,6 +12,7 @@ mod caregiver;
 mod groups;
 mod robot;
 mod run;
+mod trained;
 mod verbs;
 mod world;
 
@@ -45,8 +46,18 @@ fn listed_once<'a>(
 }
 
 /// Validates `s` (read from `scenario_path`), returning every problem with the path of the
-/// offending value.
+/// offending value; robot caregivers (`caregiver.robot`) are read from their checkpoint.
 pub(super) fn compile(s: &Scenario, scenario_path: &Path) -> Result<Setup, Problems> {
+    let mut setup = build_untrained(s, scenario_path)?;
+    if let Some(trained) = &s.caregiver.robot {
+        let tutors = trained::load(trained, &setup, scenario_path)?;
+        setup.tutors = Some(std::sync::Arc::new(tutors));
+    }
+    Ok(setup)
+}
+
+/// Validates `s` as [`compile`] does, leaving out its robot caregivers.
+fn build_untrained(s: &Scenario, scenario_path: &Path) -> Result<Setup, Problems> {
     let mut p = Problems::new();
     run::validate(s, &mut p);
     world::validate(s, &mut p);

@@ -8,7 +8,8 @@ use crate::rng::generation_key;
 pub const PARAMETER: &str = "generation";
 
 /// The points of `point`'s generations, in order (the point itself without generations).
-/// Generation 0 makes its conditions' founder gestures, with the scenario's caregivers; every
+/// Generation 0 makes its conditions' founder gestures, with the scenario's caregivers (an
+/// earlier run's robots, where `caregiver.robot` names them); every
 /// later generation has one caregiver per teacher (a robot of the generation before, see
 /// [`Teachers`]) and random streams of its own.
 pub fn expand(point: Point) -> Vec<Point> {
@@ -29,6 +30,8 @@ pub fn expand(point: Point) -> Vec<Point> {
                 }
             }
             if index > 0 {
+                // Taught by the generation before, not by an earlier run's robots.
+                setup.tutors = None;
                 let robots = setup.population.robots;
                 let (caregivers, pairing) = match generation.teachers {
                     Teachers::OneEach => (robots, Pairing::Fixed),

@@ -15,16 +15,18 @@ pub mod locate;
 mod schema;
 mod setup;
 pub mod sweep;
+mod tutors;
 
 pub use groups::{CaregiverGroupSetup, Groups, RobotGroupSetup, attended_by};
 pub use schema::{
     Axis, AxisValue, Caregiver, CaregiverGroup, CheckpointPolicy, Condition, Generations,
     MemoryScope, Object, Pairing, Population, Presence, Robot, RobotGroup, Scenario, TableScope,
-    Teachers, TestPhase, VerbModel,
+    Teachers, TestPhase, Trained, VerbModel,
 };
 pub use setup::{
     CaregiverParams, ConditionSetup, Generation, ObjectSetup, PlaceSetup, Setup, Sight,
 };
+pub use tutors::Tutors;
 
 use crate::error::{Diagnostics, Located};
 use std::path::Path;

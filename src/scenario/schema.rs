@@ -511,6 +511,31 @@ pub struct Caregiver {
     /// The label for a gesture; `{verb}` and `{object}` are replaced by the gesture's verb
     /// and the object's name, and the phrase is split into words at spaces.
     pub label: String,
+    /// Robots trained in an earlier run as the caregivers, each speaking and understanding
+    /// only as it learned to (see [`crate::teacher`]); absent, the virtual caregiver.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub robot: Option<Trained>,
+}
+
+/// Where robot caregivers come from: the robots of one world of an earlier run, as its
+/// checkpoint holds them. Caregiver i of repetition r is robot i of that run's repetition r
+/// (or of repetition `rep`).
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Trained {
+    /// A checkpoint file, or a run folder (its newest whole checkpoint), relative to the
+    /// scenario file; the run's robots must have ended in it.
+    pub checkpoint: String,
+    /// The run's sweep point whose robots teach (0 without a sweep).
+    #[serde(default)]
+    pub point: u32,
+    /// The run's condition whose robots teach; may be left out where the run has one.
+    #[serde(default)]
+    pub condition: Option<String>,
+    /// The run's repetition whose robots teach every repetition; absent, repetition r's
+    /// robots teach repetition r.
+    #[serde(default)]
+    pub rep: Option<u32>,
 }
 
 impl Default for Caregiver {
@@ -521,6 +546,7 @@ impl Default for Caregiver {
             understands_names: true,
             names_objects: true,
             label: "you {verb} the {object}".to_owned(),
+            robot: None,
         }
     }
 }

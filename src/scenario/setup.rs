@@ -1,6 +1,6 @@
 //! The validated form of a scenario, from which worlds are built.
 
-use super::{Groups, Population, Robot, TableScope, Teachers, VerbModel};
+use super::{Groups, Population, Robot, TableScope, Teachers, Tutors, VerbModel};
 use crate::caregiver::{Phrasebook, PresenceSchedule};
 #[cfg(doc)]
 use crate::expression::Feeling;
@@ -83,6 +83,10 @@ pub struct Setup {
     /// The robot and caregiver groups, where the population lists robot groups.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub groups: Option<Groups>,
+    /// Robots of an earlier run as the caregivers; `None`: the virtual caregiver (and, in
+    /// a generation after the first, the robots of the generation before).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tutors: Option<Arc<Tutors>>,
 }
 
 /// Where a setup stands in its scenario's generations.

@@ -4,7 +4,7 @@
 use super::components::*;
 use super::robot::spawn_robot;
 use super::snapshot::WorldState;
-use super::spawn::new_world;
+use super::spawn::{new_world, seat_tutors};
 use crate::physics::Physics;
 use crate::scenario::Setup;
 use bevy_ecs::prelude::*;
@@ -128,6 +128,10 @@ pub fn restore(
             world.entity_mut(ward).insert(CaredBy(caregiver.entity));
         }
     }
+    let caregivers = (state.caregivers.iter())
+        .map(|c| (c.entity, c.id))
+        .collect();
+    seat_tutors(&mut world, &setup, caregivers);
     Ok(world)
 }
 

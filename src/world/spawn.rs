@@ -113,6 +113,16 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                 .id()
         })
         .collect();
+    let ids = (caregivers.iter().enumerate()).map(|(i, &e)| {
+        (
+            e,
+            CaregiverId {
+                rep,
+                index: i as u32,
+            },
+        )
+    });
+    seat_tutors(world, setup, ids.collect());
     let gestures_of = |index: u32| -> Vec<Arm> {
         let made = setup.gestures_of(rules.condition, index);
         Gesture::ALL
@@ -290,4 +300,21 @@ fn first_look(setup: &Setup, reachable: u64, condition: u64, rep: u32, index: u3
         None => reachable,
     };
     Eyes { rng, homes }
+}
+
+/// Makes each of `caregivers` the robot of an earlier run that `setup`'s tutors give it,
+/// where it has them.
+pub(super) fn seat_tutors(
+    world: &mut World,
+    setup: &Setup,
+    caregivers: Vec<(Entity, CaregiverId)>,
+) {
+    let Some(tutors) = &setup.tutors else {
+        return;
+    };
+    for (entity, id) in caregivers {
+        if let Some(teacher) = tutors.of(id.rep, id.index) {
+            world.entity_mut(entity).insert(Tutor(teacher.clone()));
+        }
+    }
 }

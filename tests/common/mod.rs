@@ -45,3 +45,18 @@ pub fn without_free_memory(message: &str) -> &str {
         .find("and this machine has")
         .map_or(message, |at| &message[..at])
 }
+
+/// The text of the bundled scenario `scenarios/FILE` with every `(from, to)` of `edits` made,
+/// each of which must occur exactly once.
+pub fn edited(file: &str, edits: &[(&str, &str)]) -> String {
+    let mut src = std::fs::read_to_string(format!("scenarios/{file}")).expect("a bundled file");
+    for (from, to) in edits {
+        assert_eq!(
+            src.matches(from).count(),
+            1,
+            "{file}: {from:?} must occur once"
+        );
+        src = src.replace(from, to);
+    }
+    src
+}

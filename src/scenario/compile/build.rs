@@ -151,6 +151,7 @@ pub(super) fn setup(s: &Scenario, body: Embodiment, conditions: Vec<ConditionSet
         verb_model: s.verb_model.clone(),
         commands,
         groups: super::groups::build(s, &caregiver),
+        tutors: None,
         caregiver,
         conditions,
         generation: s.generations.map(|g| Generation {

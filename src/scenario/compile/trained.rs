@@ -1,0 +1,210 @@
+//! `caregiver.robot`: robot caregivers read from an earlier run's checkpoint, refused where
+//! that run's robots do not fit this scenario (another body, other needs, objects or words),
+//! have not ended, or are too few for its caregivers.
+
+use super::Problems;
+use crate::checkpoint::{self, Checkpoint};
+use crate::experiment::{Progress, RobotResult};
+use crate::lexicon::Dictionary;
+use crate::scenario::locate::PathStep::Field;
+use crate::scenario::setup::Setup;
+use crate::scenario::{Scenario, Trained, Tutors, sweep};
+use std::path::{Path, PathBuf};
+
+/// The robot caregivers `t` names, for `setup` (compiled from a scenario read from
+/// `scenario_path`, a checkpoint path in it being relative to it).
+pub(super) fn load(t: &Trained, setup: &Setup, scenario_path: &Path) -> Result<Tutors, Problems> {
+    let at = |f| vec![Field("caregiver"), Field("robot"), Field(f)];
+    let fail = |f, message: String| vec![(at(f), message)];
+    let given = scenario_path
+        .parent()
+        .unwrap_or(Path::new(""))
+        .join(&t.checkpoint);
+    let (file, found) = read(&given).map_err(|e| fail("checkpoint", e))?;
+    let wrong = |message: String| fail("checkpoint", format!("{}: {message}", file.display()));
+    let source = source_setup(&found, t.point).map_err(wrong)?;
+    let names: Vec<&str> = source.conditions.iter().map(|c| c.name.as_str()).collect();
+    let condition = match &t.condition {
+        Some(name) => names.iter().position(|n| n == name).ok_or_else(|| {
+            let message = format!("the run has no condition \"{name}\" (it has {names:?})");
+            fail("condition", message)
+        })?,
+        None if names.len() == 1 => 0,
+        None => {
+            let message = format!("the run has conditions {names:?}: name the one that teaches");
+            return Err(fail("condition", message));
+        }
+    };
+    fits(&source, setup).map_err(wrong)?;
+    let robots = ended_robots(&found, t.point as usize, condition).map_err(wrong)?;
+    let per_rep = robots.iter().filter(|r| r.id.rep == 0).count() as u32;
+    let tutors = Tutors::new(
+        file.clone(),
+        (t.point, names[condition].to_owned()),
+        t.rep,
+        per_rep,
+        robots.into_iter().map(|r| r.teacher).collect(),
+    );
+    let mut problems = Problems::new();
+    let caregivers = setup.population.caregivers;
+    if per_rep < caregivers {
+        let message = format!(
+            "{}: the run has {per_rep} robot{} per repetition, too few for {caregivers} \
+             caregivers",
+            file.display(),
+            if per_rep == 1 { "" } else { "s" }
+        );
+        problems.push((vec![Field("population"), Field("caregivers")], message));
+    }
+    match t.rep {
+        Some(rep) if rep >= tutors.reps => problems.push((
+            at("rep"),
+            format!(
+                "the run has {} repetitions (0 to {})",
+                tutors.reps,
+                tutors.reps - 1
+            ),
+        )),
+        None if setup.reps > tutors.reps => problems.push((
+            vec![Field("reps")],
+            format!(
+                "{} repetitions, but the robot caregivers' run has {}: each repetition is \
+                 taught by its own (or set caregiver.robot.rep)",
+                setup.reps, tutors.reps
+            ),
+        )),
+        _ => {}
+    }
+    if problems.is_empty() {
+        Ok(tutors)
+    } else {
+        Err(problems)
+    }
+}
+
+/// The checkpoint at `path`, a file or a run folder (its newest whole checkpoint), with the
+/// file it was read from.
+fn read(path: &Path) -> Result<(PathBuf, Checkpoint), String> {
+    let why = |e: checkpoint::CheckpointError| format!("cannot read the robot caregivers: {e}");
+    if path.is_dir() {
+        let folder = path.join("checkpoint");
+        let dir = if folder.is_dir() {
+            folder
+        } else {
+            path.to_owned()
+        };
+        let (file, found, _) = checkpoint::latest(&dir).map_err(why)?;
+        Ok((file, found))
+    } else {
+        Ok((path.to_owned(), checkpoint::read(path).map_err(why)?))
+    }
+}
+
+/// Sweep point `point` of the scenario the checkpoint's run compiled, its own robot
+/// caregivers left out (only its body, needs, objects and words are compared).
+fn source_setup(found: &Checkpoint, point: u32) -> Result<Setup, String> {
+    let run = &found.header.run;
+    let scenario: Scenario = ron::from_str(&run.source).map_err(|e| {
+        format!(
+            "its scenario {} does not parse: {e}",
+            run.scenario.display()
+        )
+    })?;
+    let mut points = sweep::expand(&scenario, &scenario.sweep)
+        .map_err(|_| format!("its scenario {} no longer compiles", run.scenario.display()))?;
+    let count = points.len();
+    if point as usize >= count {
+        return Err(format!(
+            "the run has {count} sweep point{} (0 to {})",
+            if count == 1 { "" } else { "s" },
+            count - 1
+        ));
+    }
+    let (_, scenario) = points.swap_remove(point as usize);
+    super::build_untrained(&scenario, &run.scenario).map_err(|problems| {
+        let first = problems.first().map_or("", |(_, m)| m.as_str());
+        format!(
+            "its scenario {} no longer compiles: {first}",
+            run.scenario.display()
+        )
+    })
+}
+
+/// Why the robots of `source` cannot care for the robots of `setup`, if they cannot.
+fn fits(source: &Setup, setup: &Setup) -> Result<(), String> {
+    if source.needs != setup.needs {
+        return Err(format!(
+            "its robots have the needs {:?}, this scenario's {:?}",
+            source.needs, setup.needs
+        ));
+    }
+    // Compared as compiled: a copy of the same URDF is the same body.
+    let body = |s: &Setup| format!("{:?}", (&s.limb, &s.eyes));
+    if body(source) != body(setup) {
+        return Err(format!(
+            "its robots have another body (\"{}\", this scenario's \"{}\")",
+            source.robot.body, setup.robot.body
+        ));
+    }
+    let objects = |s: &Setup| -> Vec<(String, u8)> {
+        (s.objects.iter())
+            .map(|o| (s.dictionary.text(o.name).to_owned(), o.affords))
+            .collect()
+    };
+    if objects(source) != objects(setup) {
+        return Err(format!(
+            "its robots learned other objects (name, need index): {:?}, this scenario's {:?}",
+            objects(source),
+            objects(setup)
+        ));
+    }
+    if source.sight != setup.sight {
+        return Err("its robots saw the objects with other features".into());
+    }
+    if source.dictionary != setup.dictionary {
+        return Err(format!(
+            "its robots know other words: {:?}, against this scenario's {:?}",
+            words(&source.dictionary),
+            words(&setup.dictionary)
+        ));
+    }
+    Ok(())
+}
+
+fn words(dictionary: &Dictionary) -> Vec<&str> {
+    (0..dictionary.len())
+        .map(|w| dictionary.text(w as crate::lexicon::WordId))
+        .collect()
+}
+
+/// The robots of point `point`, condition `condition` of the checkpoint, in (rep, index)
+/// order; refused unless every world of them has ended and every repetition has as many.
+fn ended_robots(
+    found: &Checkpoint,
+    point: usize,
+    condition: usize,
+) -> Result<Vec<RobotResult>, String> {
+    let mut robots = Vec::new();
+    for job in (found.state.jobs.iter()).filter(|j| j.point == point && j.condition == condition) {
+        match &job.progress {
+            Progress::Done(results) => robots.extend(results.robots.iter().cloned()),
+            Progress::Running(_) => {
+                return Err(format!(
+                    "the world of repetitions {}..{} had not ended at step {}: robot \
+                     caregivers are robots that have had all their iterations (the run's last \
+                     checkpoint, written as it ends)",
+                    job.reps.start, job.reps.end, found.state.step
+                ));
+            }
+        }
+    }
+    robots.sort_by_key(|r| r.id);
+    let per_rep = robots.iter().filter(|r| r.id.rep == 0).count();
+    let complete = per_rep > 0
+        && (robots.iter().enumerate())
+            .all(|(i, r)| (r.id.rep as usize, r.id.index as usize) == (i / per_rep, i % per_rep));
+    if !complete {
+        return Err("its robots are not whole repetitions of the same size".into());
+    }
+    Ok(robots)
+}
