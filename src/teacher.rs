@@ -71,13 +71,14 @@ impl Teacher {
             .collect();
         // In id order, so that the first of equals is the lowest id.
         said.sort_by_key(|&(_, w)| w);
+        let best_q = best_q(knowledge.memory, needs, knowledge.arms.len());
         // Per object, per word of `said`: its naming score and its best Q where it is needed.
         let keys: Vec<Vec<(f32, f32)>> = (0..objects)
             .map(|o| {
                 (said.iter())
                     .map(|&(arm, w)| {
                         let score = knowledge.naming.score(sight.of(o as u8), usize::from(w));
-                        (score, best_q(knowledge.memory, arm, need_of[o], needs))
+                        (score, best_q[need_of[o]][arm])
                     })
                     .collect()
             })
@@ -165,14 +166,23 @@ fn best(keys: impl Iterator<Item = (f32, f32)>) -> Option<usize> {
     top.map(|(i, _)| i)
 }
 
-/// The highest Q-value of arm `arm` over the contexts whose active need is `need` (of
-/// `needs`), or -inf where it met none.
-fn best_q(memory: &ContextualBandit, arm: usize, need: usize, needs: usize) -> f32 {
+/// For each of `needs` needs, the highest Q-value of each of `arms` arms over the contexts
+/// whose active need is that one (-inf where it met none), in one pass over the table.
+fn best_q(memory: &ContextualBandit, needs: usize, arms: usize) -> Vec<Vec<f32>> {
+    let mut best = vec![vec![f32::NEG_INFINITY; arms]; needs];
     let table = memory.table();
-    (memory.contexts().iter().enumerate())
-        .filter(|(_, c)| c.bits & ((1 << needs) - 1) == 1 << need)
-        .map(|(row, _)| table.row(row)[arm])
-        .fold(f32::NEG_INFINITY, f32::max)
+    for (row, c) in memory.contexts().iter().enumerate() {
+        let active = c.bits & ((1 << needs) - 1);
+        if let (1, Some(best)) = (
+            active.count_ones(),
+            best.get_mut(active.trailing_zeros() as usize),
+        ) {
+            for (b, &q) in best.iter_mut().zip(table.row(row)) {
+                *b = b.max(q);
+            }
+        }
+    }
+    best
 }
 
 #[cfg(test)]

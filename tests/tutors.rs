@@ -51,7 +51,11 @@ fn teachers_words(run: &Path, scenario: &Path) -> Vec<BTreeSet<String>> {
             panic!("the last checkpoint holds ended worlds")
         };
         for robot in results.robots.iter().filter(|r| r.id.index == 0) {
-            let names = robot.teacher.names().iter().flatten();
+            let teacher = robot
+                .teacher
+                .as_ref()
+                .expect("a checkpointed run keeps teachers");
+            let names = teacher.names().iter().flatten();
             words.push(
                 names
                     .map(|&w| setup.dictionary.text(w).to_owned())

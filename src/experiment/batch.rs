@@ -1,7 +1,7 @@
 //! One world of repetitions on its way: spawned anew or restored from a state, run in
 //! stretches of steps, and collected once every robot has had its iterations.
 
-use super::{WorldResults, collect};
+use super::{WorldResults, collect, keep_teachers};
 use crate::replay::Tape;
 use crate::scenario::Setup;
 use crate::systems;
@@ -129,6 +129,18 @@ impl Batch {
 
     /// Runs the test phase where the scenario has a verb model, and collects the results.
     pub fn finish(mut self) -> WorldResults {
+        self.test_and_collect()
+    }
+
+    /// As [`Batch::finish`], keeping every robot's teacher in the results (for a later
+    /// generation, or a checkpoint that a later run's robot caregivers come from).
+    pub fn finish_with_teachers(mut self) -> WorldResults {
+        let mut results = self.test_and_collect();
+        keep_teachers(&self.setup, &mut self.world, &mut results);
+        results
+    }
+
+    fn test_and_collect(&mut self) -> WorldResults {
         if self.setup.verb_model.is_some() {
             systems::test_schedule().run(&mut self.world);
         }

@@ -69,12 +69,13 @@ pub(super) fn run_generations(
         seat(batch.world_mut(), &teachers);
         batch.advance(u64::MAX, tick);
         let learned = learned(setup, batch.world_mut());
-        let mut results = batch.finish();
+        let mut results = batch.finish_with_teachers();
         for robot in &mut results.robots {
-            let Some(Learned { caregiver, others }) = learned.get(&robot.id) else {
+            let (Some(Learned { caregiver, others }), Some(mind)) =
+                (learned.get(&robot.id), &robot.teacher)
+            else {
                 continue;
             };
-            let mind = &robot.teacher;
             let teacher = match teachers.get(&(robot.id.rep, *caregiver)) {
                 Some(teacher) => Some(teacher),
                 None => (setup.tutors.as_ref()).and_then(|t| t.of(robot.id.rep, *caregiver)),
@@ -105,7 +106,7 @@ pub(super) fn run_generations(
             batch: &results,
         });
         teachers = (results.robots.iter())
-            .map(|r| ((r.id.rep, r.id.index), Arc::new(r.teacher.clone())))
+            .filter_map(|r| Some(((r.id.rep, r.id.index), Arc::new(r.teacher.clone()?))))
             .collect();
         out.push((point, results));
     }
@@ -250,7 +251,7 @@ mod tests {
                     teacher_words: None,
                     teacher_verbs: None,
                 }),
-                teacher: Teacher::default(),
+                teacher: None,
             })
             .collect();
         WorldResults {

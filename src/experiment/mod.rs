@@ -82,8 +82,9 @@ pub struct RobotResult {
     pub verb_model: Option<VerbResult>,
     /// How it speaks against its teacher, where the scenario has generations.
     pub lineage: Option<Lineage>,
-    /// What it learned, as the caregiver it would make for a later run or generation.
-    pub teacher: Teacher,
+    /// What it learned, as the caregiver it would make for a later run or generation; kept
+    /// where the run writes checkpoints or has generations.
+    pub teacher: Option<Teacher>,
 }
 
 /// What a robot's verb model heard and how its test phase went.
@@ -183,29 +184,10 @@ fn collect_robots(setup: &Setup, world: &mut World) -> Vec<RobotResult> {
             &mut Acquired,
             &Memory,
             &Repertoire,
-            &Affordance,
-            &Naming,
         )>()
         .iter_mut(world)
         .map(
-            |(
-                id,
-                mut history,
-                waits,
-                lexicon,
-                mut acquired,
-                memory,
-                repertoire,
-                affordance,
-                naming,
-            )| {
-                let knowledge = Knowledge {
-                    memory: &memory.0,
-                    arms: &repertoire.0,
-                    lexicon: &lexicon.0,
-                    affordance: &affordance.0,
-                    naming: &naming.0,
-                };
+            |(id, mut history, waits, lexicon, mut acquired, memory, repertoire)| {
                 let count = |f: fn(WordKind) -> bool| {
                     lexicon
                         .0
@@ -235,7 +217,7 @@ fn collect_robots(setup: &Setup, world: &mut World) -> Vec<RobotResult> {
                     }),
                     verb_model: None,
                     lineage: None,
-                    teacher: Teacher::of(setup, &knowledge),
+                    teacher: None,
                 }
             },
         )
@@ -266,6 +248,31 @@ fn collect_robots(setup: &Setup, world: &mut World) -> Vec<RobotResult> {
     }
     results.sort_by_key(|r| r.id);
     results
+}
+
+/// Fills in the teacher every robot of `world` makes (see [`Teacher::of`]) in `results`,
+/// collected from it.
+pub fn keep_teachers(setup: &Setup, world: &mut World, results: &mut WorldResults) {
+    let mut robots = world.query::<(
+        &RobotId,
+        &Memory,
+        &Repertoire,
+        &Lexicon,
+        &Affordance,
+        &Naming,
+    )>();
+    for (id, memory, repertoire, lexicon, affordance, naming) in robots.iter(world) {
+        let knowledge = Knowledge {
+            memory: &memory.0,
+            arms: &repertoire.0,
+            lexicon: &lexicon.0,
+            affordance: &affordance.0,
+            naming: &naming.0,
+        };
+        if let Ok(at) = results.robots.binary_search_by_key(id, |r| r.id) {
+            results.robots[at].teacher = Some(Teacher::of(setup, &knowledge));
+        }
+    }
 }
 
 /// Runs `reps` repetitions of every condition on `threads` threads (0: all cores); `tick` is

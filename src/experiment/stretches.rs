@@ -211,7 +211,7 @@ pub fn run_in_stretches<E: std::error::Error + 'static>(
                     if ended {
                         let done = Job::Done(WorldResults::default());
                         if let Job::Running(batch) = std::mem::replace(world, done) {
-                            *world = Job::Done(batch.finish());
+                            *world = Job::Done(batch.finish_with_teachers());
                         }
                     }
                     ended

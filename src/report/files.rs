@@ -384,7 +384,7 @@ mod tests {
                 table: None,
                 verb_model: None,
                 lineage: None,
-                teacher: Default::default(),
+                teacher: None,
             })
             .collect();
         let point = Point {

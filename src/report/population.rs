@@ -390,7 +390,7 @@ mod tests {
                 table: None,
                 verb_model: None,
                 lineage: None,
-                teacher: Default::default(),
+                teacher: None,
             })
             .collect()
     }

@@ -43,7 +43,7 @@ pub(super) fn load(t: &Trained, setup: &Setup, scenario_path: &Path) -> Result<T
         (t.point, names[condition].to_owned()),
         t.rep,
         per_rep,
-        robots.into_iter().map(|r| r.teacher).collect(),
+        robots.into_iter().filter_map(|r| r.teacher).collect(),
     );
     let mut problems = Problems::new();
     let caregivers = setup.population.caregivers;
@@ -205,6 +205,9 @@ fn ended_robots(
             .all(|(i, r)| (r.id.rep as usize, r.id.index as usize) == (i / per_rep, i % per_rep));
     if !complete {
         return Err("its robots are not whole repetitions of the same size".into());
+    }
+    if robots.iter().any(|r| r.teacher.is_none()) {
+        return Err("its robots' results keep no teachers".into());
     }
     Ok(robots)
 }
