@@ -106,7 +106,7 @@ pub(super) fn run_generations(
             batch: &results,
         });
         teachers = (results.robots.iter())
-            .filter_map(|r| Some(((r.id.rep, r.id.index), Arc::new(r.teacher.clone()?))))
+            .filter_map(|r| Some(((r.id.rep, r.id.index), Arc::new(*r.teacher.clone()?))))
             .collect();
         out.push((point, results));
     }

@@ -84,7 +84,7 @@ pub struct RobotResult {
     pub lineage: Option<Lineage>,
     /// What it learned, as the caregiver it would make for a later run or generation; kept
     /// where the run writes checkpoints or has generations.
-    pub teacher: Option<Teacher>,
+    pub teacher: Option<Box<Teacher>>,
 }
 
 /// What a robot's verb model heard and how its test phase went.
@@ -270,7 +270,7 @@ pub fn keep_teachers(setup: &Setup, world: &mut World, results: &mut WorldResult
             naming: &naming.0,
         };
         if let Ok(at) = results.robots.binary_search_by_key(id, |r| r.id) {
-            results.robots[at].teacher = Some(Teacher::of(setup, &knowledge));
+            results.robots[at].teacher = Some(Box::new(Teacher::of(setup, &knowledge)));
         }
     }
 }
