@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{motorlex, replay_json, text};
+use common::{edited, motorlex, replay_json, text};
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -29,17 +29,8 @@ fn s(path: &Path) -> &str {
 /// Bundled scenario `file` with each `(from, to)` replaced (each must occur once), written
 /// into `dir` as `name`.
 fn variant(dir: &Path, file: &str, name: &str, edits: &[(&str, &str)]) -> PathBuf {
-    let mut src = std::fs::read_to_string(format!("scenarios/{file}")).unwrap();
-    for (from, to) in edits {
-        assert_eq!(
-            src.matches(from).count(),
-            1,
-            "{file}: {from:?} must occur once"
-        );
-        src = src.replace(from, to);
-    }
     let path = dir.join(name);
-    std::fs::write(&path, src).unwrap();
+    std::fs::write(&path, edited(file, edits)).unwrap();
     path
 }
 

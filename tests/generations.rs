@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{motorlex, run_into, text};
+use common::{edited, motorlex, run_into, text};
 use serde_json::Value;
 use std::path::Path;
 
@@ -12,15 +12,11 @@ fn summary(out: &Path) -> Value {
 }
 
 /// Writes into `dir` the bundled scenario `bundled` with every (from, to) of `edits` made,
-/// each of which must match, and returns its path.
+/// each of which must occur once, and returns its path.
 fn variant(dir: &Path, bundled: &str, edits: &[(&str, &str)]) -> String {
-    let mut source = std::fs::read_to_string(bundled).unwrap();
-    for (from, to) in edits {
-        assert!(source.contains(from), "{bundled} has no {from:?}");
-        source = source.replace(from, to);
-    }
-    let path = dir.join(Path::new(bundled).file_name().unwrap());
-    std::fs::write(&path, source).unwrap();
+    let file = Path::new(bundled).file_name().unwrap().to_str().unwrap();
+    let path = dir.join(file);
+    std::fs::write(&path, edited(file, edits)).unwrap();
     path.to_str().unwrap().to_owned()
 }
 

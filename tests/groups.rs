@@ -16,11 +16,7 @@ mod common;
 /// `file` from `scenarios/` with each `(from, to)` replaced (each `from` once), `reps`
 /// repetitions.
 fn variant(file: &str, edits: &[(&str, &str)], reps: u32) -> Arc<Setup> {
-    let mut src = std::fs::read_to_string(format!("scenarios/{file}")).unwrap();
-    for (from, to) in edits {
-        assert_eq!(src.matches(from).count(), 1, "{from:?} must occur once");
-        src = src.replace(from, to);
-    }
+    let src = common::edited(file, edits);
     let path = format!("scenarios/{file}");
     let mut setup =
         scenario::parse(Path::new(&path), &src).unwrap_or_else(|e| panic!("valid scenario: {e}"));

@@ -43,7 +43,10 @@ pub(super) fn load(t: &Trained, setup: &Setup, scenario_path: &Path) -> Result<T
         (t.point, names[condition].to_owned()),
         t.rep,
         per_rep,
-        robots.into_iter().filter_map(|r| r.teacher.map(|t| *t)).collect(),
+        robots
+            .into_iter()
+            .filter_map(|r| r.teacher.map(|t| *t))
+            .collect(),
     );
     let mut problems = Problems::new();
     let caregivers = setup.population.caregivers;
