@@ -30,8 +30,9 @@ pub struct Knowledge<'a> {
 }
 
 /// A robot caregiver's word-to-object and object-to-word mappings and its verbs, fixed when
-/// it stops learning; the default knows no word.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+/// it stops learning.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(test, derive(Default))]
 pub struct Teacher {
     /// Its word for each object, by object index.
     names: Vec<Option<WordId>>,
@@ -110,6 +111,16 @@ impl Teacher {
             words,
             setup.verbs,
         )
+    }
+
+    /// Whether its mappings are of `objects` objects and `words` words: what a teacher read
+    /// from a file must be before it speaks in a world of them.
+    pub fn fits(&self, objects: usize, words: usize) -> bool {
+        let word = |w: &Option<WordId>| w.is_none_or(|w| usize::from(w) < words);
+        (self.names.len() == objects && self.meanings.len() == words)
+            && self.names.iter().all(word)
+            && self.verbs.iter().all(word)
+            && (self.meanings.iter()).all(|o| o.is_none_or(|o| usize::from(o) < objects))
     }
 
     /// Its word for object `object`, if it has one.

@@ -7,7 +7,7 @@ mod common;
 use common::{edited, motorlex, run_into, text};
 use motorlex::experiment::Progress;
 use serde_json::Value;
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
 const LABEL: &str = "label: \"you {verb} the {object}\",";
@@ -41,45 +41,47 @@ fn taught(dir: &Path, name: &str, checkpoint: &Path, trained: &str, edits: &[&st
     path
 }
 
-/// The words each repetition's robot 0 has for objects, as the run at `run` left it.
-fn teachers_words(run: &Path, scenario: &Path) -> Vec<BTreeSet<String>> {
+/// The words each robot of the run at `run` has for objects as it ended, by (rep, index).
+fn teachers_words(run: &Path, scenario: &Path) -> BTreeMap<(u64, u64), BTreeSet<String>> {
     let (_, found, _) = motorlex::checkpoint::latest(&run.join("checkpoint")).unwrap();
     let setup = motorlex::scenario::load(scenario).unwrap();
-    let mut words = Vec::new();
+    let mut words = BTreeMap::new();
     for job in &found.state.jobs {
         let Progress::Done(results) = &job.progress else {
             panic!("the last checkpoint holds ended worlds")
         };
-        for robot in results.robots.iter().filter(|r| r.id.index == 0) {
+        for robot in &results.robots {
             let teacher = robot
                 .teacher
                 .as_ref()
                 .expect("a checkpointed run keeps teachers");
             let names = teacher.names().iter().flatten();
-            words.push(
-                names
-                    .map(|&w| setup.dictionary.text(w).to_owned())
-                    .collect(),
-            );
+            let names = names
+                .map(|&w| setup.dictionary.text(w).to_owned())
+                .collect();
+            words.insert((u64::from(robot.id.rep), u64::from(robot.id.index)), names);
         }
     }
     words
 }
 
-/// Each robot's (rep, words) in the run at `out`.
-fn learners_words(out: &Path) -> Vec<(u64, Vec<String>)> {
+/// Each robot's words in the run at `out`, by (rep, index).
+fn learners_words(out: &Path) -> BTreeMap<(u64, u64), BTreeSet<String>> {
     let log = std::fs::read_to_string(out.join("runs.jsonl")).unwrap();
-    let mut robots = Vec::new();
+    let mut robots = BTreeMap::new();
     for line in log.lines() {
         let world: Value = serde_json::from_str(line).unwrap();
         for robot in world["robots"].as_array().unwrap() {
             let words = (robot["words"].as_array().unwrap().iter())
                 .map(|w| w.as_str().unwrap().to_owned())
                 .collect();
-            robots.push((robot["rep"].as_u64().unwrap(), words));
+            let id = (
+                robot["rep"].as_u64().unwrap(),
+                robot["robot"].as_u64().unwrap(),
+            );
+            robots.insert(id, words);
         }
     }
-    robots.sort();
     robots
 }
 
@@ -100,31 +102,25 @@ fn robots_that_never_heard_a_verb_teach_none_and_only_their_own_names() {
     run_into(scenario.to_str().unwrap(), &[], &out);
     let known = teachers_words(&teachers, &dir.path().join("teachers.ron"));
     assert_eq!(known.len(), 3);
-    assert!(known.iter().all(|w| !w.is_empty()), "{known:?}");
+    assert!(known.values().all(|w| !w.is_empty()), "{known:?}");
     let learners = learners_words(&out);
     assert_eq!(learners.len(), 3);
-    for (rep, words) in &learners {
-        let own: BTreeSet<String> = words.iter().cloned().collect();
+    for (id, words) in &learners {
         assert!(
-            own.is_subset(&known[*rep as usize]),
-            "rep {rep}: {own:?} are not all words of its teacher {:?}",
-            known[*rep as usize]
+            words.is_subset(&known[id]),
+            "{id:?}: {words:?} are not all words of its teacher {:?}",
+            known[id]
         );
     }
     let verbs = ["point", "hold", "give", "take"];
-    assert!(
-        (learners.iter()).all(|(_, w)| !w.iter().any(|w| verbs.contains(&w.as_str()))),
-        "{learners:?}"
-    );
+    let no_verb = |w: &BTreeSet<String>| !w.iter().any(|w| verbs.contains(&w.as_str()));
+    assert!(learners.values().all(no_verb), "{learners:?}");
     // The same learners with the virtual caregiver hear verbs: the teachers made the
     // difference.
     let plain = dir.path().join("plain");
     run_into("scenarios/paper_motor.ron", &["--reps", "3"], &plain);
     let heard = learners_words(&plain);
-    assert!(
-        (heard.iter()).any(|(_, w)| w.iter().any(|w| verbs.contains(&w.as_str()))),
-        "{heard:?}"
-    );
+    assert!(!heard.values().all(no_verb), "{heard:?}");
     let summary: Value =
         serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["conditions"][0]["vocabulary"]["verbs"]["mean"], 0.0);
@@ -135,6 +131,33 @@ fn robots_that_never_heard_a_verb_teach_none_and_only_their_own_names() {
             && described.contains("condition words_only"),
         "{described}"
     );
+}
+
+#[test]
+fn caregiver_i_of_repetition_r_is_robot_i_of_repetition_r() {
+    let dir = tempfile::tempdir().unwrap();
+    let two = ("robots: 1, caregivers: 1", "robots: 2, caregivers: 2");
+    let teachers = source_run(dir.path(), "teachers", &[two], &[]);
+    let scenario = taught(dir.path(), "taught", &teachers, "", &[two.0, two.1]);
+    let out = dir.path().join("taught_out");
+    run_into(scenario.to_str().unwrap(), &[], &out);
+    let known = teachers_words(&teachers, &dir.path().join("teachers.ron"));
+    let learners = learners_words(&out);
+    assert_eq!((known.len(), learners.len()), (6, 6));
+    for (id, words) in &learners {
+        assert!(
+            words.is_subset(&known[id]),
+            "{id:?}: {words:?} against {:?}",
+            known[id]
+        );
+    }
+    // The check tells teachers apart: some learner's words are not all another's.
+    let told_apart = (learners.iter()).any(|(id, words)| {
+        known
+            .iter()
+            .any(|(other, k)| other != id && !words.is_subset(k))
+    });
+    assert!(told_apart, "{learners:?} {known:?}");
 }
 
 #[test]
@@ -150,9 +173,8 @@ fn a_taught_run_repeats_whatever_the_threads_and_resumes_to_the_same_bytes() {
     same_files(&one, &two, &["summary.json", "curves.csv"]);
     // Every repetition is taught by repetition 1's robot.
     let known = teachers_words(&teachers, &dir.path().join("teachers.ron"));
-    for (rep, words) in learners_words(&one) {
-        let own: BTreeSet<String> = words.into_iter().collect();
-        assert!(own.is_subset(&known[1]), "rep {rep}: {own:?}");
+    for (id, words) in learners_words(&one) {
+        assert!(words.is_subset(&known[&(1, 0)]), "{id:?}: {words:?}");
     }
     // Checkpointed, stopped after step 100 and resumed: the restored caregivers are the
     // robots again.

@@ -143,7 +143,8 @@ pub(super) fn prepare(
     if (from.state.jobs.iter()).all(|j| matches!(j.progress, Progress::Done(_))) {
         return Err(Error::Usage(format!(
             "{}: every world had ended by step {at}, the run's last checkpoint: a fork from it \
-             would change nothing; fork from an earlier one",
+             would change nothing; fork from an earlier one (a run keeps every one with \
+             --checkpoint-keep all)",
             folder.display()
         )));
     }

@@ -6,7 +6,7 @@ use super::{Batch, Finished, WorldResults};
 use crate::lexicon::{WordId, WordKind};
 use crate::scenario::Setup;
 use crate::teacher::Teacher;
-use crate::world::{CaredBy, CaregiverId, Lexicon, RobotId, Tutor};
+use crate::world::{CaredBy, CaregiverId, Lexicon, RobotId};
 use bevy_ecs::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, BTreeSet};
@@ -22,10 +22,10 @@ pub struct Lineage {
     /// an object's name from a robot.
     pub others: u32,
     /// Share of the objects either it or its teacher has a word for on which the two use the
-    /// same word; none in generation 0, or where neither has a word.
+    /// same word; none where it had no robot for teacher, or neither has a word.
     pub teacher_words: Option<f64>,
     /// Share of the gestures either it or its teacher has a verb for on which the two use the
-    /// same verb; none in generation 0, or where neither has a verb.
+    /// same verb; none where it had no robot for teacher, or neither has a verb.
     pub teacher_verbs: Option<f64>,
 }
 
@@ -105,8 +105,8 @@ pub(super) fn run_generations(
             reps: reps.clone(),
             batch: &results,
         });
-        teachers = (results.robots.iter())
-            .filter_map(|r| Some(((r.id.rep, r.id.index), Arc::new(*r.teacher.clone()?))))
+        teachers = (results.robots.iter_mut())
+            .filter_map(|r| Some(((r.id.rep, r.id.index), Arc::from(r.teacher.take()?))))
             .collect();
         out.push((point, results));
     }
@@ -123,19 +123,14 @@ struct Learned {
 /// Makes each caregiver (rep, i) of `world` robot i of that repetition in `teachers`; none
 /// where `teachers` is empty (generation 0).
 fn seat(world: &mut World, teachers: &BTreeMap<(u32, u32), Arc<Teacher>>) {
-    if teachers.is_empty() {
-        return;
-    }
     let caregivers: Vec<(Entity, CaregiverId)> = world
         .query::<(Entity, &CaregiverId)>()
         .iter(world)
         .map(|(e, id)| (e, *id))
         .collect();
-    for (entity, id) in caregivers {
-        if let Some(teacher) = teachers.get(&(id.rep, id.index)) {
-            world.entity_mut(entity).insert(Tutor(teacher.clone()));
-        }
-    }
+    crate::world::seat(world, &caregivers, |id| {
+        teachers.get(&(id.rep, id.index)).cloned()
+    });
 }
 
 /// Every robot of `world`: the caregiver attending it last, and the words of its lexicon

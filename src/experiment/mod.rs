@@ -252,7 +252,7 @@ fn collect_robots(setup: &Setup, world: &mut World) -> Vec<RobotResult> {
 
 /// Fills in the teacher every robot of `world` makes (see [`Teacher::of`]) in `results`,
 /// collected from it.
-pub fn keep_teachers(setup: &Setup, world: &mut World, results: &mut WorldResults) {
+fn keep_teachers(setup: &Setup, world: &mut World, results: &mut WorldResults) {
     let mut robots = world.query::<(
         &RobotId,
         &Memory,

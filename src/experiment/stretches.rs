@@ -138,9 +138,9 @@ pub struct Stretches<'a, E> {
 }
 
 /// Runs every condition of every point as [`super::run_points`] does, in stretches of
-/// `stretches.every` steps, from the start or from `from`, and hears the state after each; `finished` hears of each world as
-/// it ends, in the order the worlds are dealt out (worlds that had ended in `from` are not
-/// heard of again).
+/// `stretches.every` steps, from the start or from `from`, handing the state after each to
+/// `stretches.save`; `finished` hears of each world as it ends, in the order the worlds are
+/// dealt out (worlds that had ended in `from` are not heard of again).
 pub fn run_in_stretches<E: std::error::Error + 'static>(
     setups: &[Arc<Setup>],
     threads: usize,

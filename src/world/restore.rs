@@ -128,10 +128,10 @@ pub fn restore(
             world.entity_mut(ward).insert(CaredBy(caregiver.entity));
         }
     }
-    let caregivers = (state.caregivers.iter())
+    let caregivers: Vec<_> = (state.caregivers.iter())
         .map(|c| (c.entity, c.id))
         .collect();
-    seat_tutors(&mut world, &setup, caregivers);
+    seat_tutors(&mut world, &setup, &caregivers);
     Ok(world)
 }
 

@@ -15,6 +15,7 @@ use crate::placement::Place;
 use crate::rng::{Role, stream};
 use crate::robot::{Act, Arm, Arms};
 use crate::scenario::{MemoryScope, PlaceSetup, Setup, TableScope};
+use crate::teacher::Teacher;
 use crate::verbs::VerbLearner;
 use bevy_ecs::prelude::*;
 use glam::DVec3;
@@ -113,16 +114,11 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                 .id()
         })
         .collect();
-    let ids = (caregivers.iter().enumerate()).map(|(i, &e)| {
-        (
-            e,
-            CaregiverId {
-                rep,
-                index: i as u32,
-            },
-        )
-    });
-    seat_tutors(world, setup, ids.collect());
+    let ids: Vec<(Entity, CaregiverId)> = (0..)
+        .zip(&caregivers)
+        .map(|(index, &e)| (e, CaregiverId { rep, index }))
+        .collect();
+    seat_tutors(world, setup, &ids);
     let gestures_of = |index: u32| -> Vec<Arm> {
         let made = setup.gestures_of(rules.condition, index);
         Gesture::ALL
@@ -304,17 +300,22 @@ fn first_look(setup: &Setup, reachable: u64, condition: u64, rep: u32, index: u3
 
 /// Makes each of `caregivers` the robot of an earlier run that `setup`'s tutors give it,
 /// where it has them.
-pub(super) fn seat_tutors(
+pub(super) fn seat_tutors(world: &mut World, setup: &Setup, caregivers: &[(Entity, CaregiverId)]) {
+    if let Some(tutors) = &setup.tutors {
+        seat(world, caregivers, |id| tutors.of(id.rep, id.index).cloned());
+    }
+}
+
+/// Makes each of `caregivers` the robot `teacher_of` gives for its id, as its [`Tutor`]; a
+/// caregiver it gives none is left as it was (the virtual caregiver, where it had no tutor).
+pub fn seat(
     world: &mut World,
-    setup: &Setup,
-    caregivers: Vec<(Entity, CaregiverId)>,
+    caregivers: &[(Entity, CaregiverId)],
+    teacher_of: impl Fn(CaregiverId) -> Option<Arc<Teacher>>,
 ) {
-    let Some(tutors) = &setup.tutors else {
-        return;
-    };
-    for (entity, id) in caregivers {
-        if let Some(teacher) = tutors.of(id.rep, id.index) {
-            world.entity_mut(entity).insert(Tutor(teacher.clone()));
+    for &(entity, id) in caregivers {
+        if let Some(teacher) = teacher_of(id) {
+            world.entity_mut(entity).insert(Tutor(teacher));
         }
     }
 }

@@ -36,7 +36,7 @@ pub(super) fn load(t: &Trained, setup: &Setup, scenario_path: &Path) -> Result<T
         }
     };
     fits(&source, setup).map_err(wrong)?;
-    let robots = ended_robots(&found, t.point as usize, condition).map_err(wrong)?;
+    let robots = ended_robots(&found, (t.point as usize, condition), setup).map_err(wrong)?;
     let per_rep = robots.iter().filter(|r| r.id.rep == 0).count() as u32;
     let tutors = Tutors::new(
         file.clone(),
@@ -113,8 +113,14 @@ fn source_setup(found: &Checkpoint, point: u32) -> Result<Setup, String> {
             run.scenario.display()
         )
     })?;
-    let mut points = sweep::expand(&scenario, &scenario.sweep)
-        .map_err(|_| format!("its scenario {} no longer compiles", run.scenario.display()))?;
+    let mut points = sweep::expand(&scenario, &scenario.sweep).map_err(|problems| {
+        let all: Vec<&str> = problems.iter().map(|(_, m)| m.as_str()).collect();
+        format!(
+            "its scenario {}'s sweep: {}",
+            run.scenario.display(),
+            all.join("; ")
+        )
+    })?;
     let count = points.len();
     if point as usize >= count {
         return Err(format!(
@@ -125,10 +131,11 @@ fn source_setup(found: &Checkpoint, point: u32) -> Result<Setup, String> {
     }
     let (_, scenario) = points.swap_remove(point as usize);
     super::build_untrained(&scenario, &run.scenario).map_err(|problems| {
-        let first = problems.first().map_or("", |(_, m)| m.as_str());
+        let all: Vec<&str> = problems.iter().map(|(_, m)| m.as_str()).collect();
         format!(
-            "its scenario {} no longer compiles: {first}",
-            run.scenario.display()
+            "its scenario {} no longer compiles: {}",
+            run.scenario.display(),
+            all.join("; ")
         )
     })
 }
@@ -174,6 +181,7 @@ fn fits(source: &Setup, setup: &Setup) -> Result<(), String> {
     Ok(())
 }
 
+/// Every word of `dictionary`, in id order.
 fn words(dictionary: &Dictionary) -> Vec<&str> {
     (0..dictionary.len())
         .map(|w| dictionary.text(w as crate::lexicon::WordId))
@@ -181,11 +189,12 @@ fn words(dictionary: &Dictionary) -> Vec<&str> {
 }
 
 /// The robots of point `point`, condition `condition` of the checkpoint, in (rep, index)
-/// order; refused unless every world of them has ended and every repetition has as many.
+/// order; refused unless every world of them has ended, every repetition has as many, and
+/// each robot's teacher is of `setup`'s objects and words.
 fn ended_robots(
     found: &Checkpoint,
-    point: usize,
-    condition: usize,
+    (point, condition): (usize, usize),
+    setup: &Setup,
 ) -> Result<Vec<RobotResult>, String> {
     let mut robots = Vec::new();
     for job in (found.state.jobs.iter()).filter(|j| j.point == point && j.condition == condition) {
@@ -211,6 +220,13 @@ fn ended_robots(
     }
     if robots.iter().any(|r| r.teacher.is_none()) {
         return Err("its robots' results keep no teachers".into());
+    }
+    let (objects, words) = (setup.objects.len(), setup.dictionary.len());
+    if !(robots.iter().flat_map(|r| &r.teacher)).all(|t| t.fits(objects, words)) {
+        return Err(format!(
+            "its robots' teachers are not of {objects} objects and {words} words: the file was \
+             changed"
+        ));
     }
     Ok(robots)
 }
