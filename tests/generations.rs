@@ -206,3 +206,49 @@ fn check_lists_one_point_per_generation() {
         "{out}"
     );
 }
+
+#[test]
+fn robot_groups_keep_their_gestures_across_generations_taught_by_one_group_of_teachers() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = variant(
+        dir.path(),
+        "scenarios/mixed_speaker_gesturer.ron",
+        &[(
+            "    conditions: [",
+            "    generations: Some(Generations(count: 3)),\n    conditions: [",
+        )],
+    );
+    let mut runs = Vec::new();
+    for threads in ["1", "2"] {
+        let out = dir.path().join(threads);
+        run_into(&scenario, &["--reps", "3", "--threads", threads], &out);
+        runs.push(std::fs::read(out.join("summary.json")).unwrap());
+    }
+    assert_eq!(runs[0], runs[1], "summary.json differs by thread count");
+    let summary: Value = serde_json::from_slice(&runs[0]).unwrap();
+    for g in 0..3 {
+        let groups = condition(&summary, g, "mixed")["groups"]
+            .as_array()
+            .unwrap();
+        let names: Vec<&str> = groups.iter().map(|x| x["name"].as_str().unwrap()).collect();
+        assert_eq!(names, ["gesturer", "beside_gesturer", "beside_speaker"]);
+        let carers: Vec<&str> = (groups.iter())
+            .map(|x| x["caregiver_group"].as_str().unwrap())
+            .collect();
+        let expected = if g == 0 {
+            ["mixed", "mixed", "speakers"]
+        } else {
+            ["teachers"; 3]
+        };
+        assert_eq!(carers, expected, "generation {g}");
+        for speaker in &groups[1..] {
+            assert_eq!(speaker["gestures"], Value::Array(Vec::new()));
+            assert_eq!(
+                speaker["vocabulary"]["verbs"]["mean"], 0.0,
+                "generation {g}"
+            );
+        }
+    }
+    let gesturer = &condition(&summary, 0, "mixed")["groups"][0];
+    assert!(gesturer["vocabulary"]["verbs"]["mean"].as_f64().unwrap() > 0.0);
+}

@@ -1,8 +1,11 @@
 //! Generations: a point of a scenario with `generations` becomes one point per generation,
 //! each with the caregivers its robots learn from.
 
-use super::{AxisValue, Generation, Pairing, Point, Teachers};
+use super::{AxisValue, CaregiverGroupSetup, Generation, Pairing, Point, Setup, Teachers};
 use crate::rng::generation_key;
+
+/// The name of the one caregiver group of a later generation of a mixed population.
+pub const TEACHERS: &str = "teachers";
 
 /// The name of the parameter that tells a generation's points apart.
 pub const PARAMETER: &str = "generation";
@@ -40,10 +43,35 @@ pub fn expand(point: Point) -> Vec<Point> {
                 };
                 setup.population.caregivers = caregivers;
                 setup.population.pairing = pairing;
+                if let Some(teachers) = teachers_group(&setup, caregivers) {
+                    let groups = setup.groups.as_mut().expect("a mixed population");
+                    groups.caregivers = vec![teachers];
+                    for group in &mut groups.robots {
+                        group.caregiver_group = 0;
+                    }
+                }
             }
             let mut parameters = point.parameters.clone();
             parameters.push((PARAMETER.to_owned(), AxisValue::Number(f64::from(index))));
             Point { parameters, setup }
         })
         .collect()
+}
+
+/// A later generation's teachers as the one caregiver group of a mixed population (none
+/// without groups): every
+/// robot group attended, in index order, so that robot i is dealt as without groups; the
+/// scenario's caregiver habits, capacity and memory (caregiver groups are generation 0's).
+fn teachers_group(setup: &Setup, caregivers: u32) -> Option<CaregiverGroupSetup> {
+    let groups = setup.groups.as_ref()?;
+    Some(CaregiverGroupSetup {
+        name: TEACHERS.to_owned(),
+        first: 0,
+        count: caregivers,
+        attends: (0..groups.robots.len()).collect(),
+        caregiver: setup.caregiver.clone(),
+        capacity: setup.population.capacity,
+        memory: setup.population.memory,
+        presence: None,
+    })
 }

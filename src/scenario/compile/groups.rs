@@ -18,9 +18,6 @@ pub(super) fn validate(s: &Scenario, p: &mut Problems) {
         });
         return;
     }
-    check(p, s.generations.is_none(), at_list("robot_groups"), || {
-        "robot groups and generations together are not supported yet".into()
-    });
     let before = p.len();
     listed_once(
         p,
