@@ -203,6 +203,18 @@ fn a_taught_run_repeats_whatever_the_threads_and_resumes_to_the_same_bytes() {
     let resumed = motorlex(&["resume", full.to_str().unwrap()]);
     assert_eq!(resumed.status.code(), Some(0), "{}", text(&resumed.stderr));
     same_files(&whole, &full, &outputs);
+    // The earlier run done again with another seed: its robots learned otherwise, and the
+    // taught run no longer resumes.
+    let again = ["--seed", "2", "--checkpoint-every", "100", "--force"];
+    run_into(
+        dir.path().join("teachers.ron").to_str().unwrap(),
+        &again,
+        &teachers,
+    );
+    let refused = motorlex(&["resume", full.to_str().unwrap()]);
+    let stderr = text(&refused.stderr);
+    assert_eq!(refused.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("taken from another scenario"), "{stderr}");
 }
 
 #[test]
