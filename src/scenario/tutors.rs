@@ -29,16 +29,18 @@ pub struct Tutors {
 }
 
 impl Tutors {
-    /// The tutors of `teachers`, `robots` per repetition of the run, repetition by
-    /// repetition (their count a whole multiple of `robots`).
+    /// The tutors of `teachers`, the run's robots of sweep point `point` and condition
+    /// `condition`, `robots` (>= 1) per repetition, repetition by repetition (their count a
+    /// whole multiple of `robots`).
     pub fn new(
         checkpoint: PathBuf,
-        (point, condition): (u32, String),
+        point: u32,
+        condition: String,
         rep: Option<u32>,
         robots: u32,
         teachers: Vec<Teacher>,
     ) -> Self {
-        let robots = robots.max(1);
+        debug_assert!(robots >= 1 && teachers.len().is_multiple_of(robots as usize));
         Self {
             checkpoint,
             point,
@@ -78,7 +80,7 @@ mod tests {
     #[test]
     fn a_caregiver_is_the_robot_of_its_index_in_its_own_or_the_fixed_repetition() {
         let teachers: Vec<Teacher> = (0..6).map(|_| Teacher::default()).collect();
-        let own = Tutors::new(PathBuf::new(), (0, "c".into()), None, 3, teachers.clone());
+        let own = Tutors::new(PathBuf::new(), 0, "c".into(), None, 3, teachers.clone());
         assert_eq!((own.reps, own.max_reps()), (2, 2));
         let at = |t: &Tutors, rep, index| {
             t.of(rep, index)
@@ -87,7 +89,7 @@ mod tests {
         assert_eq!(at(&own, 1, 2), Some(Some(5)));
         assert_eq!(at(&own, 2, 0), None, "no third repetition");
         assert_eq!(at(&own, 0, 3), None, "no fourth robot");
-        let fixed = Tutors::new(PathBuf::new(), (0, "c".into()), Some(1), 3, teachers);
+        let fixed = Tutors::new(PathBuf::new(), 0, "c".into(), Some(1), 3, teachers);
         assert_eq!(at(&fixed, 7, 0), Some(Some(3)));
         assert_eq!(fixed.max_reps(), u32::MAX);
     }

@@ -4,11 +4,13 @@
 
 use super::Problems;
 use crate::checkpoint::{self, Checkpoint};
-use crate::experiment::{Progress, RobotResult};
+use crate::experiment::Progress;
 use crate::lexicon::Dictionary;
 use crate::scenario::locate::PathStep::Field;
 use crate::scenario::setup::Setup;
 use crate::scenario::{Scenario, Trained, Tutors, sweep};
+use crate::teacher::Teacher;
+use crate::world::RobotId;
 use std::path::{Path, PathBuf};
 
 /// The robot caregivers `t` names, for `setup` (compiled from a scenario read from
@@ -36,17 +38,15 @@ pub(super) fn load(t: &Trained, setup: &Setup, scenario_path: &Path) -> Result<T
         }
     };
     fits(&source, setup).map_err(wrong)?;
-    let robots = ended_robots(&found, (t.point as usize, condition), setup).map_err(wrong)?;
-    let per_rep = robots.iter().filter(|r| r.id.rep == 0).count() as u32;
+    let (per_rep, teachers) =
+        ended_teachers(&found, (t.point as usize, condition), setup).map_err(wrong)?;
     let tutors = Tutors::new(
         file.clone(),
-        (t.point, names[condition].to_owned()),
+        t.point,
+        names[condition].to_owned(),
         t.rep,
         per_rep,
-        robots
-            .into_iter()
-            .filter_map(|r| r.teacher.map(|t| *t))
-            .collect(),
+        teachers,
     );
     let mut problems = Problems::new();
     let caregivers = setup.population.caregivers;
@@ -68,7 +68,7 @@ pub(super) fn load(t: &Trained, setup: &Setup, scenario_path: &Path) -> Result<T
                 tutors.reps - 1
             ),
         )),
-        None if setup.reps > tutors.reps => problems.push((
+        _ if setup.reps > tutors.max_reps() => problems.push((
             vec![Field("reps")],
             format!(
                 "{} repetitions, but the robot caregivers' run has {}: each repetition is \
@@ -188,18 +188,20 @@ fn words(dictionary: &Dictionary) -> Vec<&str> {
         .collect()
 }
 
-/// The robots of point `point`, condition `condition` of the checkpoint, in (rep, index)
-/// order; refused unless every world of them has ended, every repetition has as many, and
-/// each robot's teacher is of `setup`'s objects and words.
-fn ended_robots(
+/// The teachers of the robots of point `point`, condition `condition` of the checkpoint, in
+/// (rep, index) order, with the robots per repetition; refused unless every world of them has
+/// ended, every repetition has as many, and each teacher is of `setup`'s objects and words.
+fn ended_teachers(
     found: &Checkpoint,
     (point, condition): (usize, usize),
     setup: &Setup,
-) -> Result<Vec<RobotResult>, String> {
-    let mut robots = Vec::new();
+) -> Result<(u32, Vec<Teacher>), String> {
+    let mut robots: Vec<(RobotId, Option<&Teacher>)> = Vec::new();
     for job in (found.state.jobs.iter()).filter(|j| j.point == point && j.condition == condition) {
         match &job.progress {
-            Progress::Done(results) => robots.extend(results.robots.iter().cloned()),
+            Progress::Done(results) => {
+                robots.extend((results.robots.iter()).map(|r| (r.id, r.teacher.as_deref())));
+            }
             Progress::Running(_) => {
                 return Err(format!(
                     "the world of repetitions {}..{} had not ended at step {}: robot \
@@ -210,23 +212,27 @@ fn ended_robots(
             }
         }
     }
-    robots.sort_by_key(|r| r.id);
-    let per_rep = robots.iter().filter(|r| r.id.rep == 0).count();
+    robots.sort_by_key(|&(id, _)| id);
+    let per_rep = robots.iter().filter(|(id, _)| id.rep == 0).count();
     let complete = per_rep > 0
         && (robots.iter().enumerate())
-            .all(|(i, r)| (r.id.rep as usize, r.id.index as usize) == (i / per_rep, i % per_rep));
+            .all(|(i, (id, _))| (id.rep as usize, id.index as usize) == (i / per_rep, i % per_rep));
     if !complete {
         return Err("its robots are not whole repetitions of the same size".into());
     }
-    if robots.iter().any(|r| r.teacher.is_none()) {
+    let Some(teachers) = robots
+        .into_iter()
+        .map(|(_, t)| t)
+        .collect::<Option<Vec<_>>>()
+    else {
         return Err("its robots' results keep no teachers".into());
-    }
+    };
     let (objects, words) = (setup.objects.len(), setup.dictionary.len());
-    if !(robots.iter().flat_map(|r| &r.teacher)).all(|t| t.fits(objects, words)) {
+    if !teachers.iter().all(|t| t.fits(objects, words)) {
         return Err(format!(
             "its robots' teachers are not of {objects} objects and {words} words: the file was \
              changed"
         ));
     }
-    Ok(robots)
+    Ok((per_rep as u32, teachers.into_iter().cloned().collect()))
 }
