@@ -51,7 +51,7 @@ fn learner(setup: &Setup, seed: u64) -> VerbLearner {
     let pairs = Gesture::ALL
         .iter()
         .flat_map(|&g| (0..n as u8).map(move |o| (g, o)))
-        .filter(|&(g, o)| setup.gestures[g as usize * n + usize::from(o)].is_some())
+        .filter(|&(g, o)| setup.bodies[0].gestures[g as usize * n + usize::from(o)].is_some())
         .take(12);
     for (g, o) in pairs {
         let words = content_words(&setup.dictionary, setup.caregiver.phrases.label(g, o));
@@ -77,7 +77,7 @@ thread_local! {
 fn train_one_robot(bencher: Bencher) {
     let setup = setup();
     let mut l = learner(&setup, 1);
-    let target = |t: u16| setup.targets[usize::from(t)].as_deref().unwrap();
+    let target = |t: u16| setup.bodies[0].target(t).unwrap();
     let mut pass = Pass::new();
     bencher
         .counter(ItemsCount::new(samples(1)))
@@ -88,7 +88,7 @@ fn train_one_robot(bencher: Bencher) {
 fn train_1000_robots(bencher: Bencher) {
     let setup = setup();
     let mut robots: Vec<VerbLearner> = (0..1000).map(|i| learner(&setup, i)).collect();
-    let target = |t: u16| setup.targets[usize::from(t)].as_deref().unwrap();
+    let target = |t: u16| setup.bodies[0].target(t).unwrap();
     bencher
         .counter(ItemsCount::new(samples(1000)))
         .bench_local(|| {

@@ -69,7 +69,8 @@ fn robot_silhouettes(setup: &Setup, verbs: &Verbs, trials: &Trials) -> [Option<f
     let learner = &verbs.0;
     let joints = learner.model().shape().joints;
     let demos = learner.demonstrations();
-    let angles = |t: u16| setup.targets[usize::from(t)].as_deref();
+    let body = &setup.bodies[0];
+    let angles = |t: u16| body.target(t);
     let (gestures, objects) = demonstrated(demos);
     let mean_where = |keep: &dyn Fn(&Demonstration) -> bool| {
         mean_of(
@@ -82,7 +83,8 @@ fn robot_silhouettes(setup: &Setup, verbs: &Verbs, trials: &Trials) -> [Option<f
     let toward = |g: Gesture| -> Vec<Vec<f32>> {
         objects
             .iter()
-            .filter_map(|&o| setup.targets[setup.plan_index(g, usize::from(o))].clone())
+            .filter_map(|&o| body.target(body.plan_index(g, usize::from(o)) as u16))
+            .map(<[f32]>::to_vec)
             .collect()
     };
     let Some(all) = mean_where(&|_| true) else {

@@ -1032,7 +1032,11 @@ fn a_scenario_names_a_body_that_must_exist() {
         "23:15",
         &format!("cannot read the robot description {}", expected.display()),
     );
-    assert_rejected(&missing, "23:15", "or \"reachy_arm\", the bundled body");
+    assert_rejected(
+        &missing,
+        "23:15",
+        "or \"reachy_arm\" or \"reachy_short_arm\", a bundled body",
+    );
     let tip = variant(
         dir.path(),
         "tip.ron",

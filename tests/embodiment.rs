@@ -23,16 +23,16 @@ fn every_gesture_made_records_its_trajectory() {
             .iter()
             .all(|p| usize::from(p.taken_to) > objects)
     );
-    assert_eq!(setup.gestures.len(), 4 * places);
+    assert_eq!(setup.bodies[0].gestures.len(), 4 * places);
     assert!(
-        setup.gestures.iter().all(Option::is_some),
+        setup.bodies[0].gestures.iter().all(Option::is_some),
         "every place is within reach"
     );
     let mut world = new_world(setup.clone(), 0);
     spawn_rep(&mut world, 0);
     let mut tick = schedule();
     let mut takes = 0;
-    let expressions = setup.expressions.as_ref().expect("the body has antennas");
+    let expressions = setup.bodies[0].expressions.as_ref().expect("the body has antennas");
     assert!(expressions.iter().all(|e| e.len() == 50));
     for _ in 0..300 {
         tick.run(&mut world);
@@ -52,7 +52,7 @@ fn every_gesture_made_records_its_trajectory() {
         let Some(index) = attempt.trajectory else {
             continue;
         };
-        let trajectory = setup.gestures[usize::from(index)].as_ref().unwrap();
+        let trajectory = setup.bodies[0].gestures[usize::from(index)].as_ref().unwrap();
         assert_eq!(
             (trajectory.angles.len(), trajectory.angles[0].len()),
             (50, 8)
@@ -131,11 +131,11 @@ fn robots_judge_reach_by_eye() {
     }
     // A far object near the edge of the arm's reach, and blurred eyes: robots disagree about
     // it, though not about the near ones.
-    let eyes = setup.eyes.unwrap();
+    let eyes = setup.bodies[0].eyes.unwrap();
     let edge = eyes.shoulder
         + (setup.objects[0].position.as_dvec3() - eyes.shoulder).normalize() * eyes.reach;
     let mut setup = forty_robots("cup", edge.as_vec3());
-    setup.eyes.as_mut().unwrap().noise = 3.0;
+    setup.bodies[0].eyes.as_mut().unwrap().noise = 3.0;
     let masks = reach_masks(setup);
     let judged_far = masks.iter().filter(|m| m.0 & 1 != 0).count();
     assert!(

@@ -109,8 +109,8 @@ fn a_moved_object_the_robot_cannot_see_leaves_its_context() {
     for to in downs {
         let down = &mut setup.places[to];
         down.position = Vec3::new(-0.3, down.position.y, 0.9);
-        down.seen = false;
-        down.reachable = false;
+        setup.bodies[0].seen[to] = false;
+        setup.bodies[0].reachable[to] = false;
     }
     let (_, mut world) = world(setup);
     let mut tick = schedule();

@@ -268,12 +268,7 @@ fn an_object_beyond_the_arm_cannot_be_taken() {
         );
     let setup =
         Arc::new(scenario::parse(Path::new("scenarios/far.ron"), &src).expect("valid scenario"));
-    let homes = |s: &Setup| -> Vec<bool> {
-        s.places[..s.objects.len()]
-            .iter()
-            .map(|p| p.reachable)
-            .collect()
-    };
+    let homes = |s: &Setup| -> Vec<bool> { s.bodies[0].reachable[..s.objects.len()].to_vec() };
     assert_eq!(homes(&setup), [false, true, true, true, true, true]);
     assert!(homes(&far).iter().all(|&r| r));
     let mut world = new_world(setup, 0);

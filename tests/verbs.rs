@@ -23,9 +23,9 @@ fn label(setup: &Setup, gesture: Gesture, object: u8) -> (Phrase, u16) {
         &setup.dictionary,
         setup.caregiver.phrases.label(gesture, object),
     );
-    let index = gesture as usize * setup.objects.len() + usize::from(object);
+    let index = setup.bodies[0].plan_index(gesture, usize::from(object));
     assert!(
-        setup.gestures[index].is_some(),
+        setup.bodies[0].gestures[index].is_some(),
         "{gesture} at {object} is planned"
     );
     (words, index as u16)
@@ -92,7 +92,7 @@ fn a_trained_model_output_is_pinned() {
         let (words, trajectory) = label(&setup, g, o);
         learner.hear(&words, g, o, trajectory);
     }
-    let target = |t: u16| setup.targets[usize::from(t)].as_deref().unwrap();
+    let target = |t: u16| setup.bodies[0].target(t).unwrap();
     let mut pass = Pass::new();
     let first = learner.train(0..2, 1, target, &mut pass);
     let last = learner.train(0..2, 300, target, &mut pass);

@@ -127,7 +127,9 @@ pub fn scenario_hash(setups: &[std::sync::Arc<Setup>]) -> u64 {
     };
     setups.iter().fold(0xcbf2_9ce4_8422_2325, |hash, setup| {
         let encoded = postcard::to_allocvec(&**setup).expect("a compiled scenario serializes");
-        let skipped = format!("{:?}", (&setup.limb, &setup.eyes, &setup.expressions));
+        let skipped: String = (setup.bodies.iter())
+            .map(|b| format!("{:?}", (&b.limb, &b.eyes, &b.expressions)))
+            .collect();
         fnv(fnv(hash, &encoded), skipped.as_bytes())
     })
 }

@@ -79,13 +79,10 @@ pub(super) fn describe(setup: &Setup) -> String {
                 setup.proto_words.len()
             ),
         },
-        setup
-            .objects
-            .iter()
-            .zip(&setup.places)
-            .map(|(o, place)| {
+        (setup.objects.iter().enumerate())
+            .map(|(i, o)| {
                 let name = setup.dictionary.text(o.name);
-                if place.reachable {
+                if setup.bodies[0].reachable[i] {
                     name.to_owned()
                 } else {
                     format!("{name} (out of reach)")
@@ -124,6 +121,21 @@ pub(super) fn describe(setup: &Setup) -> String {
                 groups.caregivers[g.caregiver_group].name,
                 own(&listed.robot_groups[i].fields_set()),
             );
+            if g.body != 0 {
+                let body = &setup.bodies[g.body];
+                let beyond: Vec<&str> = (setup.objects.iter().enumerate())
+                    .filter(|&(o, _)| !body.reachable[o])
+                    .map(|(_, o)| setup.dictionary.text(o.name))
+                    .collect();
+                out += &format!(
+                    "    its body {}: {}\n",
+                    body.name,
+                    match beyond.as_slice() {
+                        [] => "every object within reach".to_owned(),
+                        beyond => format!("out of reach: {}", beyond.join(", ")),
+                    }
+                );
+            }
         }
         for (i, c) in groups.caregivers.iter().enumerate() {
             out += &format!(

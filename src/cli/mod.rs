@@ -126,7 +126,8 @@ pub enum Task {
     /// Print the kinematic chains of a robot description (URDF): joints, axes, limits, and
     /// each arm tip's zero-pose position and reach.
     Robot {
-        /// The robot description: a URDF file, or `reachy_arm`, the body built into motorlex.
+        /// The robot description: a URDF file, or a body built into motorlex (`reachy_arm`,
+        /// `reachy_short_arm`).
         urdf: PathBuf,
     },
 }

@@ -231,7 +231,7 @@ fn collect_robots(setup: &Setup, world: &mut World) -> Vec<RobotResult> {
         let demonstrated: Vec<&[f32]> = learner
             .demonstrations()
             .iter()
-            .filter_map(|d| setup.targets[usize::from(d.trajectory)].as_deref())
+            .filter_map(|d| setup.body_of(id.index).target(d.trajectory))
             .collect();
         let objects: Vec<[f64; 3]> = setup
             .objects

@@ -50,7 +50,8 @@ pub fn page(setup: &Setup, tapes: &[Tape], provenance: Option<&Provenance>) -> S
         })
         .collect();
     let data = Data {
-        scene: Scene::of(setup),
+        // Every tape is of the same robot, in one condition each.
+        scene: Scene::of(setup, tapes.first().map_or(0, |t| t.robot.index)),
         runs,
         provenance,
     };

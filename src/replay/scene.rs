@@ -123,8 +123,9 @@ fn pose(a: DAffine3) -> [f64; 12] {
 }
 
 impl Scene {
-    /// The scene of `setup`'s robot and table.
-    pub fn of(setup: &Setup) -> Self {
+    /// The scene of robot `robot` of `setup` (an index of a repetition) and its table.
+    pub fn of(setup: &Setup, robot: u32) -> Self {
+        let embodied = setup.body_of(robot);
         let dictionary = &setup.dictionary;
         let words = (0..dictionary.len())
             .map(|w| dictionary.text(w as u16).to_owned())
@@ -141,8 +142,9 @@ impl Scene {
         let points = Points::default();
         Self {
             scenario: setup.name.clone(),
-            body: setup.limb.as_deref().map(|(body, arm)| {
-                let antennas = [&setup.robot.antennas.0, &setup.robot.antennas.1]
+            body: embodied.limb.as_deref().map(|(body, arm)| {
+                let named = &setup.robot_of(robot).antennas;
+                let antennas = [&named.0, &named.1]
                     .map(|name| body.joint(name).ok());
                 let mut driven = arm.joints.clone();
                 driven.push(arm.gripper);
@@ -162,10 +164,10 @@ impl Scene {
                         [Some(l), Some(r)] => Some([l, r]),
                         _ => None,
                     },
-                    expressions: setup.expressions.clone(),
+                    expressions: embodied.expressions.clone(),
                 }
             }),
-            cameras: setup.eyes.map(|e| CamerasView {
+            cameras: embodied.eyes.map(|e| CamerasView {
                 pose: pose(e.rig.pose),
                 baseline: e.rig.baseline,
                 fov: [e.rig.hfov, e.rig.vfov],

@@ -46,7 +46,7 @@ fn gestures_play_the_scenario_plans_and_the_caregiver_tidies() {
     let setup = paper("paper_motor");
     let tape = record(&setup, 0, 0);
     assert!(tape.complete);
-    let plans: Vec<Vec<Vec<f32>>> = (setup.gestures.iter().flatten())
+    let plans: Vec<Vec<Vec<f32>>> = (setup.bodies[0].gestures.iter().flatten())
         .map(|t| {
             (t.angles.iter())
                 .map(|r| r.iter().map(|&a| a as f32).collect())

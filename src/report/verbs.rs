@@ -3,7 +3,7 @@
 
 use super::summary::round;
 use crate::experiment::RobotResult;
-use crate::scenario::Setup;
+use crate::scenario::{BodySetup, Setup};
 use crate::verbs::{CommandKind, Measures, Trial, word_map};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -87,13 +87,13 @@ fn spread(values: &[f64]) -> Option<Spread> {
     })
 }
 
-/// The planned path of the gesture a trial's command names, if it names one.
-fn planned<'s>(setup: &'s Setup, t: &Trial) -> Option<&'s [[f64; 3]]> {
+/// The planned path, by `body`, of the gesture a trial's command names, if it names one.
+fn planned<'s>(body: &'s BodySetup, t: &Trial) -> Option<&'s [[f64; 3]]> {
     let (g, o) = (t.command.gesture?, t.command.object?);
     if !matches!(t.command.kind, CommandKind::Trained | CommandKind::Novel) {
         return None;
     }
-    setup.plan(g, usize::from(o)).map(|p| p.path.as_slice())
+    body.plan(g, usize::from(o)).map(|p| p.path.as_slice())
 }
 
 /// The words of a command as text.
@@ -141,6 +141,7 @@ pub fn verb_summary(setup: &Setup, robots: &[RobotResult]) -> Option<VerbModelSu
                 .first()
                 .map_or(1, |t| t.angles.len() / t.path.len().max(1));
             let map = word_map(trials, joints);
+            // Only robot 0 of repetition 0 keeps its trials.
             let mm = |p: &[f64; 3]| p.map(|x| round(x, 4));
             trials
                 .iter()
@@ -152,7 +153,7 @@ pub fn verb_summary(setup: &Setup, robots: &[RobotResult]) -> Option<VerbModelSu
                     end_error_m: t.end_error().map(|e| round(e, 6)),
                     error_per_step_m: t.error.iter().map(|&e| round(e, 6)).collect(),
                     path: t.path.iter().map(mm).collect(),
-                    gesture_path: planned(setup, t)
+                    gesture_path: planned(setup.body_of(0), t)
                         .map_or_else(Vec::new, |p| p.iter().map(mm).collect()),
                     pca_curve: map
                         .as_ref()

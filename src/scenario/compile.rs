@@ -61,7 +61,7 @@ fn build_untrained(s: &Scenario, scenario_path: &Path) -> Result<Setup, Problems
     let mut p = Problems::new();
     run::validate(s, &mut p);
     world::validate(s, &mut p);
-    let body = robot::validate(s, scenario_path, &mut p);
+    let bodies = robot::validate(s, scenario_path, &mut p);
     caregiver::validate(s, &mut p);
     groups::validate(s, &mut p);
     let conditions = caregiver::conditions(s, &mut p);
@@ -69,5 +69,5 @@ fn build_untrained(s: &Scenario, scenario_path: &Path) -> Result<Setup, Problems
     if !p.is_empty() {
         return Err(p);
     }
-    Ok(build::setup(s, body, conditions))
+    Ok(build::setup(s, bodies, conditions))
 }

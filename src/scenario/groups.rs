@@ -2,7 +2,8 @@
 //! caregiver of a world is by its index.
 
 use super::setup::{CaregiverParams, Setup};
-use super::{MemoryScope, Robot};
+use super::setup::BodySetup;
+use super::{MemoryScope, Robot, VerbModel};
 use crate::caregiver::PresenceSchedule;
 use crate::lexicon::Gesture;
 use serde::Serialize;
@@ -31,6 +32,10 @@ pub struct RobotGroupSetup {
     pub robot: Robot,
     /// Its robots' gestures in every condition; `None`: the condition's.
     pub gestures: Option<Vec<Gesture>>,
+    /// Its robots' body (an index into [`Setup::bodies`]).
+    pub body: usize,
+    /// Its robots' verb model: its own, or the scenario's.
+    pub verb_model: Option<VerbModel>,
     /// The caregiver group that attends it (an index into [`Groups::caregivers`]).
     pub caregiver_group: usize,
 }
@@ -84,6 +89,30 @@ impl Setup {
         match &self.groups {
             None => &self.robot,
             Some(g) => &g.robots[g.robot_group(robot)].robot,
+        }
+    }
+
+    /// The body of robot `robot` (an index of a repetition): its group's, or the scenario's.
+    #[inline]
+    pub fn body_of(&self, robot: u32) -> &BodySetup {
+        let body = (self.groups.as_ref()).map_or(0, |g| g.robots[g.robot_group(robot)].body);
+        &self.bodies[body]
+    }
+
+    /// The verb model of robot `robot` (an index of a repetition): its group's, or the
+    /// scenario's.
+    pub fn verb_model_of(&self, robot: u32) -> Option<&VerbModel> {
+        match &self.groups {
+            None => self.verb_model.as_ref(),
+            Some(g) => g.robots[g.robot_group(robot)].verb_model.as_ref(),
+        }
+    }
+
+    /// Whether the verb model of some robot satisfies `trains`.
+    pub fn some_verb_model(&self, trains: impl Fn(&VerbModel) -> bool) -> bool {
+        match &self.groups {
+            None => self.verb_model.as_ref().is_some_and(trains),
+            Some(g) => (g.robots.iter()).any(|r| r.verb_model.as_ref().is_some_and(&trains)),
         }
     }
 

@@ -24,7 +24,7 @@ pub use schema::{
     Teachers, TestPhase, Trained, VerbModel,
 };
 pub use setup::{
-    CaregiverParams, ConditionSetup, Generation, ObjectSetup, PlaceSetup, Setup, Sight,
+    BodySetup, CaregiverParams, ConditionSetup, Generation, ObjectSetup, PlaceSetup, Setup, Sight,
 };
 pub use tutors::Tutors;
 

@@ -128,6 +128,16 @@ pub struct VerbModel {
     pub training: Training,
 }
 
+impl VerbModel {
+    /// The model in a few words: `32 hidden, 2000 epochs AtEnd, learning rate 0.01, clip 1`.
+    pub fn summary(&self) -> String {
+        format!(
+            "{} hidden, {} epochs {:?}, learning rate {}, clip {}",
+            self.hidden, self.epochs, self.training, self.learning_rate, self.clip
+        )
+    }
+}
+
 impl Default for VerbModel {
     fn default() -> Self {
         Self {
@@ -269,6 +279,19 @@ pub struct RobotGroup {
     pub affordance_rate: Option<f32>,
     /// As `robot.naming_rate`.
     pub naming_rate: Option<f32>,
+    /// As `robot.body`: its robots' own body, a bundled body's name or a URDF's path
+    /// relative to the scenario file.
+    pub body: Option<String>,
+    /// As `robot.arm_tip`, in the group's body.
+    pub arm_tip: Option<String>,
+    /// As `robot.gripper`, in the group's body.
+    pub gripper: Option<String>,
+    /// As `robot.cameras`, in the group's body.
+    pub cameras: Option<(String, String)>,
+    /// As `robot.antennas`, in the group's body.
+    pub antennas: Option<(String, String)>,
+    /// Its robots' own verb model, in place of the scenario's `verb_model` (which it needs).
+    pub verb_model: Option<VerbModel>,
 }
 
 impl RobotGroup {
@@ -286,7 +309,26 @@ impl RobotGroup {
         r.name_credit = self.name_credit.unwrap_or(r.name_credit);
         set(&mut r.affordance_rate, self.affordance_rate);
         set(&mut r.naming_rate, self.naming_rate);
+        let name = |to: &mut String, from: &Option<String>| {
+            if let Some(from) = from {
+                to.clone_from(from);
+            }
+        };
+        name(&mut r.body, &self.body);
+        name(&mut r.arm_tip, &self.arm_tip);
+        name(&mut r.gripper, &self.gripper);
+        r.cameras = self.cameras.clone().unwrap_or(r.cameras);
+        r.antennas = self.antennas.clone().unwrap_or(r.antennas);
         r
+    }
+
+    /// Whether the group's robots have a body other than the scenario's `robot` fields give.
+    pub fn own_body(&self) -> bool {
+        self.body.is_some()
+            || self.arm_tip.is_some()
+            || self.gripper.is_some()
+            || self.cameras.is_some()
+            || self.antennas.is_some()
     }
 
     /// The `robot` fields this group sets, each with its value as text, in field order.
@@ -302,6 +344,12 @@ impl RobotGroup {
             ("name_credit", shown(self.name_credit)),
             ("affordance_rate", shown(self.affordance_rate)),
             ("naming_rate", shown(self.naming_rate)),
+            ("body", self.body.clone()),
+            ("arm_tip", self.arm_tip.clone()),
+            ("gripper", self.gripper.clone()),
+            ("cameras", self.cameras.as_ref().map(|c| format!("{c:?}"))),
+            ("antennas", self.antennas.as_ref().map(|a| format!("{a:?}"))),
+            ("verb_model", self.verb_model.as_ref().map(VerbModel::summary)),
         ]
         .into_iter()
         .filter_map(|(field, value)| Some((field, value?)))

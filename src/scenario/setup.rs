@@ -54,21 +54,9 @@ pub struct Setup {
     pub given: usize,
     /// The table under the objects' homes, reaching toward the body.
     pub table: Option<Table>,
-    /// The trajectory of every gesture to every place, indexed by [`Setup::plan_index`];
-    /// `None` where the arm cannot make it.
-    pub gestures: Vec<Option<Trajectory>>,
-    /// The joint angles of each `gestures` entry as the verb model's targets, steps x joints.
-    #[serde(skip)]
-    pub targets: Vec<Option<Vec<f32>>>,
-    /// The robot's body and the arm that gestures and generated trajectories move.
-    #[serde(skip)]
-    pub limb: Option<Arc<(Body, Limb)>>,
-    /// The antennas' trajectories, by [`Feeling`] index: (left, right) angles per step.
-    #[serde(skip)]
-    pub expressions: Option<[Vec<[f64; 2]>; 2]>,
-    /// How the robots judge by eye what is within reach (their head's cameras).
-    #[serde(skip)]
-    pub eyes: Option<ReachByEye>,
+    /// The robots' bodies: the scenario's `robot.body` first, then each other body a robot
+    /// group has (see [`Setup::body_of`]).
+    pub bodies: Vec<BodySetup>,
     /// The verb model, if the scenario grounds verbs in the arm.
     pub verb_model: Option<VerbModel>,
     /// The test phase's command for every (gesture, object), if there is a test phase.
@@ -101,22 +89,12 @@ pub struct Generation {
 }
 
 impl Setup {
-    /// The index in `gestures` and `targets` of `gesture` made to place `place`.
-    pub fn plan_index(&self, gesture: Gesture, place: usize) -> usize {
-        gesture as usize * self.places.len() + place
-    }
-
     /// Where an object at `place` stands, root frame, metres.
     pub fn position(&self, place: Place) -> DVec3 {
         match place {
             Place::Known(p) => self.places[usize::from(p)].position.as_dvec3(),
             Place::Free(at) => Vec3::from(at).as_dvec3(),
         }
-    }
-
-    /// `gesture` planned to place `place` (an object's home when `place` is its index).
-    pub fn plan(&self, gesture: Gesture, place: usize) -> Option<&Trajectory> {
-        self.gestures.get(self.plan_index(gesture, place))?.as_ref()
     }
 
     /// Whether gestures move objects: each table has one robot (on a table shared by several,
@@ -126,18 +104,58 @@ impl Setup {
     }
 }
 
-/// A place an object can stand at, as the robot's arm and eyes find it.
+/// A place an object can stand at (what a body reaches and sees of it is in [`BodySetup`]).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct PlaceSetup {
     /// An object's centre there, root frame, metres.
     pub position: Vec3,
-    /// Whether the arm can reach it (inverse kinematics).
-    pub reachable: bool,
-    /// Whether both cameras see it (always, for a robot without eyes).
-    pub seen: bool,
     /// The place a take from here puts the object down at: brought back toward the body in
     /// its lane, let go, on the table below.
     pub taken_to: u8,
+}
+
+/// A robot body as the world uses it: its arm, eyes and antennas, what it reaches and sees
+/// of the scenario's places, and every gesture planned to every place.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct BodySetup {
+    /// The body as the scenario names it: a bundled body's name or a URDF's path.
+    pub name: String,
+    /// Whether the arm can reach each place (inverse kinematics), by place index.
+    pub reachable: Vec<bool>,
+    /// Whether both cameras see each place (always, for a body without eyes), by place index.
+    pub seen: Vec<bool>,
+    /// The trajectory of every gesture to every place, indexed by [`BodySetup::plan_index`];
+    /// `None` where the arm cannot make it.
+    pub gestures: Vec<Option<Trajectory>>,
+    /// The joint angles of each `gestures` entry as the verb model's targets, steps x joints.
+    #[serde(skip)]
+    pub targets: Vec<Option<Vec<f32>>>,
+    /// The body and the arm that gestures and generated trajectories move.
+    #[serde(skip)]
+    pub limb: Option<Arc<(Body, Limb)>>,
+    /// The antennas' trajectories, by [`Feeling`] index: (left, right) angles per step.
+    #[serde(skip)]
+    pub expressions: Option<[Vec<[f64; 2]>; 2]>,
+    /// How the body judges by eye what is within reach (its head's cameras).
+    #[serde(skip)]
+    pub eyes: Option<ReachByEye>,
+}
+
+impl BodySetup {
+    /// The index in `gestures` and `targets` of `gesture` made to place `place`.
+    pub fn plan_index(&self, gesture: Gesture, place: usize) -> usize {
+        gesture as usize * self.reachable.len() + place
+    }
+
+    /// `gesture` planned to place `place` (an object's home when `place` is its index).
+    pub fn plan(&self, gesture: Gesture, place: usize) -> Option<&Trajectory> {
+        self.gestures.get(self.plan_index(gesture, place))?.as_ref()
+    }
+
+    /// The verb model's target angles for `gestures` entry `t` (steps x joints), if made.
+    pub fn target(&self, t: u16) -> Option<&[f32]> {
+        self.targets.get(usize::from(t))?.as_deref()
+    }
 }
 
 /// An object's fixed description.

@@ -6,9 +6,10 @@ use crate::lexicon::Gesture;
 use crate::motion::{Scene as MotionScene, Trajectory, plan};
 use crate::placement::Place;
 use crate::robot::Act;
-use crate::scenario::Setup;
+use crate::scenario::{BodySetup, Setup};
 use crate::world::{
-    Attempt, Eyes, Intent, Percept, Reach, Rules, Surroundings, Threading, Whereabouts, Workspace,
+    Attempt, Eyes, Intent, Percept, Reach, RobotId, Rules, Surroundings, Threading, Whereabouts,
+    Workspace,
 };
 use bevy_ecs::prelude::*;
 use glam::DVec3;
@@ -24,6 +25,7 @@ pub fn act(
     threading: Res<Threading>,
     objects: Query<&Whereabouts>,
     mut robots: Query<(
+        &RobotId,
         &Intent,
         &Percept,
         &Reach,
@@ -35,6 +37,7 @@ pub fn act(
     let setup = &rules.setup;
     let moves = setup.objects_move();
     each!(threading, robots, |(
+        id,
         intent,
         percept,
         reach,
@@ -49,7 +52,7 @@ pub fn act(
                     None => (None, None),
                 };
                 let aim = aim(
-                    setup,
+                    setup.body_of(id.index),
                     gesture,
                     target,
                     percept,
@@ -106,12 +109,12 @@ impl<'a> Aim<'a> {
     }
 }
 
-/// Aims `gesture` at object `target`: an object that is not away (see [`Reach::away`])
+/// Aims `gesture` at object `target` with arm `body`: an object that is not away (see [`Reach::away`])
 /// stands at its home; `plans` are the robot's plans to objects at free places (dynamic
 /// physics), by object.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn aim<'a>(
-    setup: &'a Setup,
+    body: &'a BodySetup,
     gesture: Gesture,
     target: u8,
     percept: &Percept,
@@ -131,8 +134,8 @@ pub(super) fn aim<'a>(
     };
     let (planned, plan) = match place {
         Place::Known(p) => (
-            setup.plan(gesture, usize::from(p)),
-            Some(setup.plan_index(gesture, usize::from(p)) as u16),
+            body.plan(gesture, usize::from(p)),
+            Some(body.plan_index(gesture, usize::from(p)) as u16),
         ),
         Place::Free(_) => (
             plans.and_then(|p| p.get(object)?[gesture as usize].as_ref()),
@@ -160,6 +163,7 @@ pub fn place_objects(
     rules: Res<Rules>,
     mut objects: Query<&mut Whereabouts>,
     mut robots: Query<(
+        &RobotId,
         &Intent,
         &Attempt,
         &Percept,
@@ -170,8 +174,10 @@ pub fn place_objects(
     )>,
 ) {
     let setup = &rules.setup;
-    for (intent, attempt, percept, surroundings, mut reach, mut eyes, mut workspace) in &mut robots
+    for (id, intent, attempt, percept, surroundings, mut reach, mut eyes, mut workspace) in
+        &mut robots
     {
+        let body = setup.body_of(id.index);
         let Act::Gesture(gesture, target) = intent.act else {
             continue;
         };
@@ -189,7 +195,7 @@ pub fn place_objects(
                     let plans = &mut workspace.plans[i];
                     *plans = Default::default();
                     let plans = (!percept.caregiver_present).then_some(plans);
-                    look(setup, &mut reach, &mut eyes, plans, i, whereabouts.0);
+                    look(setup, body, &mut reach, &mut eyes, plans, i, whereabouts.0);
                 }
             }
             continue;
@@ -210,7 +216,7 @@ pub fn place_objects(
         });
         if now != whereabouts.0 {
             whereabouts.0 = now;
-            look(setup, &mut reach, &mut eyes, None, target, now);
+            look(setup, body, &mut reach, &mut eyes, None, target, now);
         }
     }
 }
@@ -230,12 +236,13 @@ fn settled(setup: &Setup, at: DVec3) -> Place {
         })
 }
 
-/// The robot looks at object `object` now at `place`: whether both cameras see it, whether it
+/// The robot, with body `body`, looks at object `object` now at `place`: whether both cameras see it, whether it
 /// judges it within reach (a fresh stereo estimate; a home as at the first look), and whether
 /// the arm can reach it. At a free place (dynamic physics) every gesture is planned there, into
 /// `plans`, if given.
 fn look(
     setup: &Setup,
+    body: &BodySetup,
     reach: &mut Reach,
     eyes: &mut Eyes,
     plans: Option<&mut [Option<Trajectory>; 4]>,
@@ -244,20 +251,17 @@ fn look(
 ) {
     let at = setup.position(place);
     let (seen, reachable) = match place {
-        Place::Known(p) => {
-            let known = &setup.places[usize::from(p)];
-            (known.seen, known.reachable)
-        }
+        Place::Known(p) => (body.seen[usize::from(p)], body.reachable[usize::from(p)]),
         Place::Free(_) => {
-            let seen = setup.eyes.is_none_or(|e| e.rig.project(at).is_some());
-            let reachable = setup
+            let seen = body.eyes.is_none_or(|e| e.rig.project(at).is_some());
+            let reachable = body
                 .limb
                 .as_deref()
                 .is_some_and(|(body, arm)| Ik::default().solve(body, &arm.chain, at, &[]).is_ok());
             (seen, reachable)
         }
     };
-    let judged = match (place, setup.eyes) {
+    let judged = match (place, body.eyes) {
         (Place::Known(p), _) if usize::from(p) < setup.objects.len() => eyes.homes & (1 << p) != 0,
         (_, Some(e)) => e.looks_within(at, &mut eyes.rng),
         (_, None) => reachable,
@@ -267,7 +271,7 @@ fn look(
     set(&mut reach.reachable, bit, reachable);
     set(&mut reach.judged, bit, judged);
     set(&mut reach.away, bit, place != Place::Known(object as u8));
-    if let (Some(plans), Some((limb, arm)), Place::Free(_)) = (plans, setup.limb.as_deref(), place)
+    if let (Some(plans), Some((limb, arm)), Place::Free(_)) = (plans, body.limb.as_deref(), place)
     {
         let steps = setup.robot.trajectory_steps as usize;
         *plans = Gesture::ALL.map(|g| plan(limb, arm, g, at, &MotionScene::default(), steps).ok());

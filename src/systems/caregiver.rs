@@ -116,6 +116,7 @@ pub fn tidy(
     rules: Res<Rules>,
     mut objects: Query<&mut Whereabouts>,
     mut robots: Query<(
+        &RobotId,
         &Percept,
         &Surroundings,
         &mut Reach,
@@ -124,7 +125,8 @@ pub fn tidy(
     )>,
 ) {
     let setup = &rules.setup;
-    for (percept, surroundings, mut reach, eyes, workspace) in &mut robots {
+    for (id, percept, surroundings, mut reach, eyes, workspace) in &mut robots {
+        let body = setup.body_of(id.index);
         // In a rapier scene the caregiver also straightens what moved less than `MOVED`.
         let scene = workspace.is_some();
         if reach.away == 0 && !scene || !percept.caregiver_present {
@@ -139,9 +141,8 @@ pub fn tidy(
                 continue;
             };
             whereabouts.0 = Place::Known(i as u8);
-            let place = &setup.places[i];
-            set(&mut reach.seen, bit, place.seen);
-            set(&mut reach.reachable, bit, place.reachable);
+            set(&mut reach.seen, bit, body.seen[i]);
+            set(&mut reach.reachable, bit, body.reachable[i]);
             set(&mut reach.judged, bit, eyes.homes & bit != 0);
         }
         reach.away = 0;

@@ -3,7 +3,7 @@
 use super::prefetch::ahead;
 use crate::lstm::Pass;
 use crate::robot::{self, Act, Learner, Turn};
-use crate::scenario::Setup;
+use crate::scenario::BodySetup;
 use crate::verbs::Training;
 use crate::world::{
     Acquired, Affordance, Attempt, Exchange, Feedback, Intent, Lexicon, Memory, Motivation, Naming,
@@ -96,11 +96,10 @@ pub fn learn(
     });
 }
 
-/// The verb model's target angles for gesture-table entry `t` (steps x joints).
-pub(super) fn target<'s>(setup: &'s Setup) -> impl Fn(u16) -> &'s [f32] + 's {
+/// The verb model's target angles for entry `t` of `body`'s gestures (steps x joints).
+pub(super) fn target<'b>(body: &'b BodySetup) -> impl Fn(u16) -> &'b [f32] + 'b {
     move |t| {
-        setup.targets[usize::from(t)]
-            .as_deref()
+        body.target(t)
             .expect("only gestures that were made are demonstrated")
     }
 }
@@ -111,14 +110,14 @@ pub(super) fn target<'s>(setup: &'s Setup) -> impl Fn(u16) -> &'s [f32] + 's {
 pub fn hear_labels(
     rules: Res<Rules>,
     threading: Res<Threading>,
-    mut robots: Query<(&Exchange, &Attempt, &mut Verbs)>,
+    mut robots: Query<(&RobotId, &Exchange, &Attempt, &mut Verbs)>,
 ) {
     let setup = &rules.setup;
-    let model = (setup.verb_model.as_ref()).expect("gated on has_verb_model");
-    each!(threading, robots, |(exchange, attempt, mut verbs)| {
+    each!(threading, robots, |(id, exchange, attempt, mut verbs)| {
         let (Some(label), Some(trajectory)) = (exchange.label, attempt.trajectory) else {
             return;
         };
+        let model = (setup.verb_model_of(id.index)).expect("a robot with Verbs has a model");
         let (gesture, object) = label.target();
         let words = label.content(&setup.dictionary, &setup.caregiver.phrases);
         let learner = &mut verbs.bypass_change_detection().0;
@@ -128,7 +127,8 @@ pub fn hear_labels(
                 Training::Online => at..at + 1,
                 _ => 0..learner.demonstrations().len(),
             };
-            PASS.with_borrow_mut(|pass| learner.train(which, model.epochs, target(setup), pass));
+            let target = target(setup.body_of(id.index));
+            PASS.with_borrow_mut(|pass| learner.train(which, model.epochs, target, pass));
         }
     });
 }

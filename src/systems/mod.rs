@@ -204,12 +204,13 @@ pub fn has_verb_model(rules: Res<Rules>) -> bool {
     rules.setup.verb_model.is_some()
 }
 
-/// Gate: the verb model trains once, at the end of training.
+/// Gate: some robot's verb model trains once, at the end of training.
 pub fn trains_at_end(rules: Res<Rules>) -> bool {
-    (rules.setup.verb_model.as_ref()).is_some_and(|m| m.training == Training::AtEnd)
+    (rules.setup).some_verb_model(|m| m.training == Training::AtEnd)
 }
 
-/// Gate: the scenario has a test phase of commands, and a body to execute them with.
+/// Gate: the scenario has a test phase of commands, and every robot an arm to execute them.
 pub fn has_test_phase(rules: Res<Rules>) -> bool {
-    rules.setup.commands.is_some() && rules.setup.limb.is_some()
+    let setup = &rules.setup;
+    setup.commands.is_some() && setup.bodies.iter().all(|b| b.limb.is_some())
 }

@@ -37,9 +37,8 @@ pub fn tape_gesture(
     let motion = match intent.act {
         Act::Gesture(gesture, target) => {
             let plans = workspace.map(|w| w.plans.as_slice());
-            let setup = &rules.setup;
             aim(
-                setup,
+                rules.setup.body_of(tape.robot.index),
                 gesture,
                 target,
                 percept,

@@ -3,22 +3,26 @@
 
 use super::learning::{PASS, target};
 use crate::motion::tip_path;
-use crate::verbs::{self, CommandKind, Phrase, Trial, content_words, path_distance};
-use crate::world::{Instructions, Rules, Threading, Trials, Verbs, Wards, Workspace};
+use crate::verbs::{self, CommandKind, Phrase, Training, Trial, content_words, path_distance};
+use crate::world::{Instructions, RobotId, Rules, Threading, Trials, Verbs, Wards, Workspace};
 use bevy_ecs::prelude::*;
 
-/// The end of the training phase (see [`super::trains_at_end`]): the model learns every
-/// demonstration.
+/// The end of the training phase (see [`super::trains_at_end`]): every model that trains
+/// at the end learns every demonstration.
 pub fn finish_training(
     rules: Res<Rules>,
     threading: Res<Threading>,
-    mut robots: Query<&mut Verbs>,
+    mut robots: Query<(&RobotId, &mut Verbs)>,
 ) {
     let setup = &rules.setup;
-    let model = (setup.verb_model.as_ref()).expect("gated on trains_at_end");
-    each!(threading, robots, |mut verbs| {
+    each!(threading, robots, |(id, mut verbs)| {
+        let model = (setup.verb_model_of(id.index)).expect("a robot with Verbs has a model");
+        if model.training != Training::AtEnd {
+            return;
+        }
         let all = 0..verbs.0.demonstrations().len();
-        PASS.with_borrow_mut(|pass| verbs.0.train(all, model.epochs, target(setup), pass));
+        let target = target(setup.body_of(id.index));
+        PASS.with_borrow_mut(|pass| verbs.0.train(all, model.epochs, target, pass));
     });
 }
 
@@ -27,21 +31,22 @@ pub fn finish_training(
 pub fn issue_commands(
     rules: Res<Rules>,
     caregivers: Query<&Wards>,
-    mut robots: Query<(&Verbs, &mut Instructions)>,
+    mut robots: Query<(&RobotId, &Verbs, &mut Instructions)>,
 ) {
     let setup = &rules.setup;
     let book = (setup.commands.as_ref()).expect("gated on has_test_phase");
     for wards in &caregivers {
         for robot in wards.iter() {
-            let Ok((verbs, mut commands)) = robots.get_mut(robot) else {
+            let Ok((id, verbs, mut commands)) = robots.get_mut(robot) else {
                 continue;
             };
+            let body = setup.body_of(id.index);
             commands.0 = verbs::commands(
                 verbs.0.demonstrations(),
                 |g, o| content_words(&setup.dictionary, book.label(g, o)),
                 |g| setup.verbs[g as usize],
                 |o| setup.objects[usize::from(o)].name,
-                |g, o| setup.plan(g, usize::from(o)).is_some(),
+                |g, o| body.plan(g, usize::from(o)).is_some(),
             );
         }
     }
@@ -54,16 +59,24 @@ pub fn issue_commands(
 pub fn execute_commands(
     rules: Res<Rules>,
     threading: Res<Threading>,
-    mut robots: Query<(&Verbs, &Instructions, &mut Trials, Option<&mut Workspace>)>,
+    mut robots: Query<(
+        &RobotId,
+        &Verbs,
+        &Instructions,
+        &mut Trials,
+        Option<&mut Workspace>,
+    )>,
 ) {
     let setup = &rules.setup;
-    let (body, arm) = (setup.limb.as_deref()).expect("gated on has_test_phase");
     each!(threading, robots, |(
+        id,
         verbs,
         commands,
         mut trials,
         mut workspace,
     )| {
+        let embodied = setup.body_of(id.index);
+        let (body, arm) = (embodied.limb.as_deref()).expect("a robot with Verbs has an arm");
         let shape = verbs.0.model().shape();
         let phrases: Vec<Phrase> = commands.0.iter().map(|c| c.words.clone()).collect();
         trials.0 = PASS.with_borrow_mut(|pass| {
@@ -90,7 +103,7 @@ pub fn execute_commands(
                     };
                     let planned = match (command.kind, command.gesture, command.object) {
                         (CommandKind::Trained | CommandKind::Novel, Some(g), Some(o)) => {
-                            setup.plan(g, usize::from(o))
+                            embodied.plan(g, usize::from(o))
                         }
                         _ => None,
                     };

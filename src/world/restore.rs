@@ -230,7 +230,7 @@ fn check_fit(setup: &Setup, state: &WorldState) -> Result<(), RestoreError> {
                 setup.needs.len()
             ));
         }
-        if r.verbs.is_some() != setup.verb_model.is_some() {
+        if r.verbs.is_some() != setup.verb_model_of(r.id.index).is_some() {
             return misfit(
                 "a verb model where the scenario has none, or none where it has one".into(),
             );

@@ -14,7 +14,7 @@ use crate::physics::{Lab, Physics};
 use crate::placement::Place;
 use crate::rng::{Role, stream};
 use crate::robot::{Act, Arm, Arms};
-use crate::scenario::{MemoryScope, PlaceSetup, Setup, TableScope};
+use crate::scenario::{MemoryScope, Setup, TableScope};
 use crate::teacher::Teacher;
 use crate::verbs::VerbLearner;
 use bevy_ecs::prelude::*;
@@ -150,14 +150,11 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
     let words = setup.dictionary.len();
     // Proto-words and nouns are interned first, so the naming outputs are word ids 0..utterable.
     let utterable = setup.proto_words.len() + setup.objects.len();
-    // What the body can reach and what the cameras see at the homes is the same for every robot.
-    let reachable = homes_where(setup, |p| p.reachable);
-    let seen = homes_where(setup, |p| p.seen);
     let all_objects = homes_where(setup, |_| true);
     // Each robot's first look through its cameras is its own computation: done in parallel.
     let looks: Vec<Eyes> = (0..setup.population.robots)
         .into_par_iter()
-        .map(|index| first_look(setup, reachable, condition.key, rep, index))
+        .map(|index| first_look(setup, condition.key, rep, index))
         .collect();
     (0..setup.population.robots)
         .zip(looks)
@@ -181,13 +178,14 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                 }
             };
             let params = setup.robot_of(index);
-            let workspace = match (setup.robot.physics, &setup.limb) {
+            let body = setup.body_of(index);
+            let workspace = match (setup.robot.physics, &body.limb) {
                 (Physics::Dynamic, Some(limb)) => Some(workspace(setup, limb)),
                 _ => None,
             };
             let verbs =
-                (setup.verb_model.as_ref())
-                    .zip(setup.limb.as_ref())
+                (setup.verb_model_of(index))
+                    .zip(body.limb.as_ref())
                     .map(|(model, limb)| {
                         let shape = Shape {
                             hidden: model.hidden as usize,
@@ -208,9 +206,9 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                 stream: Stream(stream(setup.seed, condition.key, rep, Role::Robot, index)),
                 motivation: Motivation::default(),
                 reach: Reach {
-                    seen,
+                    seen: homes_where(setup, |i| body.seen[i]),
                     judged: eyes.homes,
-                    reachable,
+                    reachable: homes_where(setup, |i| body.reachable[i]),
                     away: 0,
                 },
                 eyes,
@@ -275,25 +273,24 @@ fn workspace(setup: &Setup, limb: &(Body, Limb)) -> Workspace {
     }
 }
 
-/// The objects whose home satisfies `keep`, as a mask (bit i: object i).
-fn homes_where(setup: &Setup, mut keep: impl FnMut(&PlaceSetup) -> bool) -> u64 {
-    setup.places[..setup.objects.len()]
-        .iter()
-        .enumerate()
-        .filter(|(_, p)| keep(p))
-        .fold(0, |mask, (i, _)| mask | (1 << i))
+/// The objects whose home (place `i` for object `i`) satisfies `keep`, as a mask (bit i:
+/// object i).
+fn homes_where(setup: &Setup, mut keep: impl FnMut(usize) -> bool) -> u64 {
+    (0..setup.objects.len())
+        .filter(|&i| keep(i))
+        .fold(0, |mask, i| mask | (1 << i))
 }
 
 /// Robot `index` of repetition `rep` looks at its table once with its stereo cameras: its
-/// eyes' stream, and which homes it judges within reach (without eyes, the arm's truth
-/// `reachable`).
-fn first_look(setup: &Setup, reachable: u64, condition: u64, rep: u32, index: u32) -> Eyes {
+/// eyes' stream, and which homes it judges within reach (without eyes, its arm's truth).
+fn first_look(setup: &Setup, condition: u64, rep: u32, index: u32) -> Eyes {
     let mut rng = stream(setup.seed, condition, rep, Role::Vision, index);
-    let homes = match setup.eyes {
-        Some(eyes) => homes_where(setup, |p| {
-            eyes.looks_within(p.position.as_dvec3(), &mut rng)
+    let body = setup.body_of(index);
+    let homes = match body.eyes {
+        Some(eyes) => homes_where(setup, |i| {
+            eyes.looks_within(setup.places[i].position.as_dvec3(), &mut rng)
         }),
-        None => reachable,
+        None => homes_where(setup, |i| body.reachable[i]),
     };
     Eyes { rng, homes }
 }

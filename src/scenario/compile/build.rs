@@ -9,20 +9,19 @@ use crate::motion::{Scene as MotionScene, Trajectory, plan};
 use crate::placement::rest;
 use crate::scenario::Scenario;
 use crate::scenario::setup::{
-    CaregiverParams, ConditionSetup, Generation, ObjectSetup, PlaceSetup, Setup, Sight,
+    BodySetup, CaregiverParams, ConditionSetup, Generation, ObjectSetup, PlaceSetup, Setup, Sight,
 };
 use glam::{DVec3, Vec3};
 use std::sync::Arc;
 
-/// The setup of `s`, a scenario without problems, with its robot's `body` and its
-/// `conditions`.
-pub(super) fn setup(s: &Scenario, body: Embodiment, conditions: Vec<ConditionSetup>) -> Setup {
+/// The setup of `s`, a scenario without problems, with its robots' `bodies` (the scenario's
+/// first) and its `conditions`.
+pub(super) fn setup(
+    s: &Scenario,
+    bodies: Vec<Embodiment>,
+    conditions: Vec<ConditionSetup>,
+) -> Setup {
     let (r, c, pop) = (&s.robot, &s.caregiver, &s.population);
-    let Embodiment {
-        arm,
-        eyes,
-        expressions,
-    } = body;
     let mut dictionary = Dictionary::new();
     let proto_words = s
         .proto_words
@@ -61,29 +60,11 @@ pub(super) fn setup(s: &Scenario, body: Embodiment, conditions: Vec<ConditionSet
         .zip(taken_to)
         .map(|(&at, taken_to)| PlaceSetup {
             position: at.as_vec3(),
-            reachable: arm
-                .as_ref()
-                .is_some_and(|(body, arm)| Ik::default().solve(body, &arm.chain, at, &[]).is_ok()),
-            seen: eyes.is_none_or(|eyes| eyes.rig.project(at).is_some()),
             taken_to,
         })
         .collect();
-    // Every gesture to every place is planned once, here.
-    let gestures: Vec<Option<Trajectory>> = Gesture::ALL
-        .iter()
-        .flat_map(|&g| places.iter().map(move |p| (g, p)))
-        .map(|(g, p)| {
-            let (body, arm) = arm.as_ref()?;
-            plan(
-                body,
-                arm,
-                g,
-                p.position.as_dvec3(),
-                &scene,
-                r.trajectory_steps as usize,
-            )
-            .ok()
-        })
+    let bodies = (bodies.into_iter())
+        .map(|body| embodied(body, &places, &scene, r.trajectory_steps as usize))
         .collect();
     let verbs = Gesture::ALL.map(|g| dictionary.intern(g.verb(), WordKind::Verb(g)));
     let mut phrasebook = |template: &str| {
@@ -107,13 +88,6 @@ pub(super) fn setup(s: &Scenario, body: Embodiment, conditions: Vec<ConditionSet
     };
     let phrases = phrasebook(&c.label);
     let commands = s.test_phase.as_ref().map(|t| phrasebook(&t.command));
-    let targets = gestures
-        .iter()
-        .map(|t| {
-            t.as_ref()
-                .map(|t| t.angles.iter().flatten().map(|&a| a as f32).collect())
-        })
-        .collect();
 
     let caregiver = CaregiverParams {
         h: c.h,
@@ -143,11 +117,7 @@ pub(super) fn setup(s: &Scenario, body: Embodiment, conditions: Vec<ConditionSet
         places,
         given,
         table,
-        gestures,
-        targets,
-        limb: arm.map(Arc::new),
-        eyes,
-        expressions,
+        bodies,
         verb_model: s.verb_model.clone(),
         commands,
         groups: super::groups::build(s, &caregiver),
@@ -159,6 +129,53 @@ pub(super) fn setup(s: &Scenario, body: Embodiment, conditions: Vec<ConditionSet
             count: g.count,
             teachers: g.teachers,
         }),
+    }
+}
+
+/// What `body` reaches and sees of `places`, with every gesture planned to each of them
+/// (`steps` samples each).
+fn embodied(body: Embodiment, places: &[PlaceSetup], scene: &MotionScene, steps: usize) -> BodySetup {
+    let Embodiment {
+        name,
+        arm,
+        eyes,
+        expressions,
+    } = body;
+    let at = |p: &PlaceSetup| p.position.as_dvec3();
+    let reachable = (places.iter())
+        .map(|p| {
+            (arm.as_ref())
+                .is_some_and(|(body, arm)| Ik::default().solve(body, &arm.chain, at(p), &[]).is_ok())
+        })
+        .collect();
+    let seen = (places.iter())
+        .map(|p| eyes.is_none_or(|eyes| eyes.rig.project(at(p)).is_some()))
+        .collect();
+    // Every gesture to every place is planned once, here.
+    let gestures: Vec<Option<Trajectory>> = Gesture::ALL
+        .iter()
+        .flat_map(|&g| places.iter().map(move |p| (g, p)))
+        .map(|(g, p)| {
+            let (body, arm) = arm.as_ref()?;
+            plan(body, arm, g, at(p), scene, steps).ok()
+        })
+        .collect();
+    let targets = gestures
+        .iter()
+        .map(|t| {
+            t.as_ref()
+                .map(|t| t.angles.iter().flatten().map(|&a| a as f32).collect())
+        })
+        .collect();
+    BodySetup {
+        name,
+        reachable,
+        seen,
+        gestures,
+        targets,
+        limb: arm.map(Arc::new),
+        expressions,
+        eyes,
     }
 }
 

@@ -2,7 +2,8 @@
 //! add up to the population.
 
 use super::caregiver::{habits, schedule};
-use super::robot::learning;
+use super::robot::{self, learning};
+use super::verbs;
 use super::{Problems, check, listed_once};
 use crate::scenario::locate::PathStep::{self, Field, Index};
 use crate::scenario::setup::CaregiverParams;
@@ -39,6 +40,14 @@ pub(super) fn validate(s: &Scenario, p: &mut Problems) {
             listed_once(p, gestures.iter().map(|g| g.verb()), "gesture", |k| {
                 [at("gestures"), vec![Index(k)]].concat()
             });
+        }
+        if let Some(model) = &g.verb_model {
+            check(p, s.verb_model.is_some(), at("verb_model"), || {
+                "a robot group's verb_model replaces the scenario's: give verb_model too".into()
+            });
+            for (field, problem) in verbs::problems(model) {
+                p.push(([at("verb_model"), vec![Field(field)]].concat(), problem));
+            }
         }
         let sets: Vec<&str> = g.fields_set().into_iter().map(|(field, _)| field).collect();
         for (field, problem) in learning(&g.robot(&s.robot), s.proto_words.len()) {
@@ -181,13 +190,16 @@ pub(super) fn build(s: &Scenario, caregiver: &CaregiverParams) -> Option<Groups>
             .collect()
     };
     let robot_firsts = firsts(pop.robot_groups.iter().map(|g| g.count).collect());
-    let robots = (pop.robot_groups.iter().zip(robot_firsts))
-        .map(|(g, first)| RobotGroupSetup {
+    let bodies = robot::bodies(s).1;
+    let robots = (pop.robot_groups.iter().zip(robot_firsts).enumerate())
+        .map(|(i, (g, first))| RobotGroupSetup {
             name: g.name.clone(),
             first,
             count: g.count,
             robot: g.robot(&s.robot),
             gestures: g.gestures.clone(),
+            body: bodies[i],
+            verb_model: g.verb_model.clone().or_else(|| s.verb_model.clone()),
             caregiver_group: carers
                 .iter()
                 .position(|c| c.attends.contains(&g.name))

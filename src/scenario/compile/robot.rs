@@ -5,15 +5,17 @@ use super::{Problems, check};
 use crate::expression::{Feeling, antennas};
 use crate::kinematics::{Body, BodyError};
 use crate::motion::Limb;
-use crate::scenario::locate::PathStep::Field;
+use crate::scenario::locate::PathStep::{self, Field, Index};
 use crate::scenario::{Object, Robot, Scenario, bodies};
 use crate::stereo::{ReachByEye, StereoRig, looking_at};
 use glam::{DVec3, Vec3};
 use std::path::Path;
 
-/// What the robot's body gives the world, each `None` where the body lacks it (and a problem
+/// What a robot body gives the world, each `None` where the body lacks it (and a problem
 /// says so).
 pub(super) struct Embodiment {
+    /// The body as the scenario names it.
+    pub name: String,
     /// The body and its arm.
     pub arm: Option<(Body, Limb)>,
     /// The cameras and the arm's reach.
@@ -22,36 +24,48 @@ pub(super) struct Embodiment {
     pub expressions: Option<[Vec<[f64; 2]>; 2]>,
 }
 
-/// Checks `robot`, loading its body: a bundled one by name, or the file it names (relative to
-/// `scenario_path`).
-pub(super) fn validate(s: &Scenario, scenario_path: &Path, p: &mut Problems) -> Embodiment {
+/// The fields that make a robot's body.
+type BodyKey<'a> = (&'a str, &'a str, &'a str, &'a (String, String), &'a (String, String));
+
+fn body_key(r: &Robot) -> BodyKey<'_> {
+    (&r.body, &r.arm_tip, &r.gripper, &r.cameras, &r.antennas)
+}
+
+/// The distinct bodies of `s`'s robots, each with the robot group that first has it (`None`:
+/// the scenario's `robot`, always first), and the index among them of each robot group's body.
+pub(super) fn bodies(s: &Scenario) -> (Vec<(Option<usize>, Robot)>, Vec<usize>) {
+    let mut distinct = vec![(None, s.robot.clone())];
+    let mut of_group = Vec::new();
+    for (i, g) in s.population.robot_groups.iter().enumerate() {
+        let robot = g.robot(&s.robot);
+        let found = (distinct.iter()).position(|(_, r)| body_key(r) == body_key(&robot));
+        of_group.push(found.unwrap_or_else(|| {
+            distinct.push((Some(i), robot));
+            distinct.len() - 1
+        }));
+    }
+    (distinct, of_group)
+}
+
+/// Checks `robot`, loading every robot's body (see [`bodies`]): a bundled one by name, or the
+/// file it names (relative to `scenario_path`).
+pub(super) fn validate(s: &Scenario, scenario_path: &Path, p: &mut Problems) -> Vec<Embodiment> {
     let r = &s.robot;
     let at = |f| vec![Field("robot"), Field(f)];
-    let arm = load_arm(r, scenario_path, p);
-    let eyes = arm
-        .as_ref()
-        .and_then(|(body, arm)| eyes(r, body, arm, &s.objects, p));
-    let expressions = arm.as_ref().and_then(|(body, _)| {
-        let limits = |name: &str| {
-            let joint = &body.joints[body.joint(name).ok()?];
-            Some((joint.lower, joint.upper))
-        };
-        match (limits(&r.antennas.0), limits(&r.antennas.1)) {
-            (Some(left), Some(right)) => {
-                Some(Feeling::ALL.map(|f| antennas(f, [left, right], r.trajectory_steps as usize)))
-            }
-            _ => {
-                p.push((
-                    at("antennas"),
-                    format!(
-                        "the body has no joint \"{}\" or \"{}\"",
-                        r.antennas.0, r.antennas.1
-                    ),
-                ));
-                None
-            }
-        }
-    });
+    let bodies = (bodies(s).0.iter())
+        .map(|(group, robot)| {
+            let at = |f: &'static str| match group {
+                None => vec![Field("robot"), Field(f)],
+                Some(i) => vec![
+                    Field("population"),
+                    Field("robot_groups"),
+                    Index(*i),
+                    Field(f),
+                ],
+            };
+            embody(robot, &s.objects, scenario_path, &at, p)
+        })
+        .collect();
     check(
         p,
         r.pixel_noise >= 0.0 && r.pixel_noise.is_finite(),
@@ -99,7 +113,45 @@ pub(super) fn validate(s: &Scenario, scenario_path: &Path, p: &mut Problems) -> 
     for (field, problem) in learning(r, s.proto_words.len()) {
         p.push((at(field), problem));
     }
+    bodies
+}
+
+/// Loads the body `r` describes, with its eyes and antennas; a problem is located at the
+/// field `at` gives.
+fn embody(
+    r: &Robot,
+    objects: &[Object],
+    scenario_path: &Path,
+    at: &dyn Fn(&'static str) -> Vec<PathStep<'static>>,
+    p: &mut Problems,
+) -> Embodiment {
+    let arm = load_arm(r, scenario_path, at, p);
+    let eyes = arm
+        .as_ref()
+        .and_then(|(body, arm)| eyes(r, body, arm, objects, at, p));
+    let expressions = arm.as_ref().and_then(|(body, _)| {
+        let limits = |name: &str| {
+            let joint = &body.joints[body.joint(name).ok()?];
+            Some((joint.lower, joint.upper))
+        };
+        match (limits(&r.antennas.0), limits(&r.antennas.1)) {
+            (Some(left), Some(right)) => {
+                Some(Feeling::ALL.map(|f| antennas(f, [left, right], r.trajectory_steps as usize)))
+            }
+            _ => {
+                p.push((
+                    at("antennas"),
+                    format!(
+                        "the body has no joint \"{}\" or \"{}\"",
+                        r.antennas.0, r.antennas.1
+                    ),
+                ));
+                None
+            }
+        }
+    });
     Embodiment {
+        name: r.body.clone(),
         arm,
         eyes,
         expressions,
@@ -157,6 +209,7 @@ fn eyes(
     body: &Body,
     arm: &Limb,
     objects: &[Object],
+    at: &dyn Fn(&'static str) -> Vec<PathStep<'static>>,
     p: &mut Problems,
 ) -> Option<ReachByEye> {
     let camera = |name: &str| {
@@ -165,7 +218,7 @@ fn eyes(
     };
     let (Some(left), Some(right)) = (camera(&r.cameras.0), camera(&r.cameras.1)) else {
         p.push((
-            vec![Field("robot"), Field("cameras")],
+            at("cameras"),
             format!(
                 "the body has no camera link \"{}\" or \"{}\"",
                 r.cameras.0, r.cameras.1
@@ -189,7 +242,12 @@ fn eyes(
 
 /// The robot's body and arm: the bundled body `robot.body` names, or else the URDF at that
 /// path, relative to the scenario file.
-fn load_arm(r: &Robot, scenario_path: &Path, p: &mut Problems) -> Option<(Body, Limb)> {
+fn load_arm(
+    r: &Robot,
+    scenario_path: &Path,
+    at: &dyn Fn(&'static str) -> Vec<PathStep<'static>>,
+    p: &mut Problems,
+) -> Option<(Body, Limb)> {
     // What messages call the body: its name, or its file's path.
     let (source, body) = match bodies::bundled(&r.body) {
         Some(urdf) => (
@@ -205,9 +263,9 @@ fn load_arm(r: &Robot, scenario_path: &Path, p: &mut Problems) -> Option<(Body, 
                 .map_err(|e| {
                     format!(
                         "cannot read the robot description {}: {e} (robot.body is a URDF's \
-                         path relative to the scenario file, or \"{}\", the bundled body)",
+                         path relative to the scenario file, or {}, a bundled body)",
                         path.display(),
-                        bodies::REACHY_ARM
+                        bodies::names()
                     )
                 })
                 .and_then(|text| {
@@ -219,7 +277,7 @@ fn load_arm(r: &Robot, scenario_path: &Path, p: &mut Problems) -> Option<(Body, 
     let body = match body {
         Ok(body) => body,
         Err(message) => {
-            p.push((vec![Field("robot"), Field("body")], message));
+            p.push((at("body"), message));
             return None;
         }
     };
@@ -231,7 +289,7 @@ fn load_arm(r: &Robot, scenario_path: &Path, p: &mut Problems) -> Option<(Body, 
             } else {
                 "gripper"
             };
-            p.push((vec![Field("robot"), Field(field)], format!("{source}: {e}")));
+            p.push((at(field), format!("{source}: {e}")));
             None
         }
     }

@@ -149,11 +149,20 @@ fn fits(source: &Setup, setup: &Setup) -> Result<(), String> {
         ));
     }
     // Compared as compiled: a copy of the same URDF is the same body.
-    let body = |s: &Setup| format!("{:?}", (&s.limb, &s.eyes));
-    if body(source) != body(setup) {
+    let bodies = |s: &Setup| -> Vec<String> {
+        (s.bodies.iter())
+            .map(|b| format!("{:?}", (&b.limb, &b.eyes)))
+            .collect()
+    };
+    if bodies(source) != bodies(setup) {
+        let names = |s: &Setup| -> String {
+            let names: Vec<String> = (s.bodies.iter()).map(|b| format!("\"{}\"", b.name)).collect();
+            names.join(", ")
+        };
         return Err(format!(
-            "its robots have another body (\"{}\", this scenario's \"{}\")",
-            source.robot.body, setup.robot.body
+            "its robots have another body ({}, this scenario's {})",
+            names(source),
+            names(setup)
         ));
     }
     let objects = |s: &Setup| -> Vec<(String, u8)> {
