@@ -8,6 +8,7 @@
 use super::comparison::TestUnit;
 use super::summary::{Dist, PhaseSummary, Vocabulary, round};
 use super::text::dist;
+use super::verbs::{VerbModelSummary, verb_summary};
 use crate::experiment::RobotResult;
 use crate::scenario::{Groups, Setup};
 use crate::stats::{convergence, moving_average, paired};
@@ -32,13 +33,21 @@ pub struct GroupSummary {
     pub vocabulary: Vocabulary,
     /// Steps its robots spent waiting for a busy caregiver, on average.
     pub waits: f64,
+    /// Its robots' body, as the scenario names it.
+    #[serde(default)]
+    pub body: String,
+    /// Its robots' verb models, measured as the condition's are (robot 0's commands are in
+    /// the condition's only); absent without a verb model.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub verb_model: Option<VerbModelSummary>,
 }
 
 /// A paired test of one measure between two robot groups of a condition.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GroupTest {
-    /// What is compared: `vocabulary.total`, `.nouns`, `.verbs` (words), or
-    /// `convergence.first_phase` (iterations).
+    /// What is compared: `vocabulary.total`, `.nouns`, `.verbs` (words),
+    /// `convergence.first_phase` (iterations), or `verb_model.trained_error_m`,
+    /// `.generalisation_error_m` (metres).
     pub metric: String,
     /// First group.
     pub a: String,
@@ -69,12 +78,13 @@ pub struct GroupTest {
     pub cohen_dz: Option<f64>,
 }
 
-/// How to read a measure from a robot's result.
-type Measure<'a> = Box<dyn Fn(&RobotResult) -> f64 + 'a>;
+/// How to read a measure from a robot's result (`None`: the robot has none).
+type Measure<'a> = Box<dyn Fn(&RobotResult) -> Option<f64> + 'a>;
 
-/// The measures tested between groups in condition `condition`: the vocabulary sizes, and
-/// when a robot's own curve converges in the first phase of its caregivers' presence (a robot
-/// whose curve never does counts the phase's last iteration).
+/// The measures tested between groups in condition `condition`: the vocabulary sizes, when a
+/// robot's own curve converges in the first phase of its caregivers' presence (a robot whose
+/// curve never does counts the phase's last iteration), and with a verb model its errors on
+/// trained and on novel commands.
 fn measures(setup: &Setup, condition: usize) -> Vec<(&'static str, Measure<'_>)> {
     let converges = move |r: &RobotResult| {
         let params = setup.robot_of(r.id.index);
@@ -83,17 +93,24 @@ fn measures(setup: &Setup, condition: usize) -> Vec<(&'static str, Measure<'_>)>
         moving_average(&rewards, setup.window as usize, &mut curve);
         let presence = setup.presence_of(condition, setup.caregiver_for(r.id.index));
         let (start, end) = presence.phases(setup.iterations)[0];
-        convergence(&curve, start as usize, end as usize).unwrap_or(end as usize) as f64
+        Some(convergence(&curve, start as usize, end as usize).unwrap_or(end as usize) as f64)
     };
-    vec![
+    let mut measures: Vec<(&'static str, Measure<'_>)> = vec![
         (
             "vocabulary.total",
-            Box::new(|r| f64::from(r.nouns + r.verbs)),
+            Box::new(|r| Some(f64::from(r.nouns + r.verbs))),
         ),
-        ("vocabulary.nouns", Box::new(|r| f64::from(r.nouns))),
-        ("vocabulary.verbs", Box::new(|r| f64::from(r.verbs))),
+        ("vocabulary.nouns", Box::new(|r| Some(f64::from(r.nouns)))),
+        ("vocabulary.verbs", Box::new(|r| Some(f64::from(r.verbs)))),
         ("convergence.first_phase", Box::new(converges)),
-    ]
+    ];
+    if setup.verb_model.is_some() {
+        let trained: Measure = Box::new(|r| r.verb_model.as_ref()?.measures.trained_error_m);
+        let novel: Measure = Box::new(|r| r.verb_model.as_ref()?.measures.generalisation_error_m);
+        measures.push(("verb_model.trained_error_m", trained));
+        measures.push(("verb_model.generalisation_error_m", novel));
+    }
+    measures
 }
 
 /// Every robot group of condition `condition` (`robots` in (rep, robot) order), measured.
@@ -143,6 +160,11 @@ pub fn group_summaries(
                     verbs: of(|r| r.verbs),
                 },
                 waits: round(waits / members.len().max(1) as f64, 6),
+                body: setup.body_of(group.first).name.clone(),
+                verb_model: verb_summary(setup, members.iter().copied()).map(|mut v| {
+                    v.commands.clear();
+                    v
+                }),
             }
         })
         .collect()
@@ -242,8 +264,8 @@ fn rep_means(
 ) -> Vec<Option<f64>> {
     let mut sums = vec![(0.0, 0u32); reps as usize];
     for r in members(groups, group, robots) {
-        if let Some(sum) = sums.get_mut(r.id.rep as usize) {
-            sum.0 += value(r);
+        if let (Some(sum), Some(x)) = (sums.get_mut(r.id.rep as usize), value(r)) {
+            sum.0 += x;
             sum.1 += 1;
         }
     }
@@ -263,10 +285,16 @@ pub(super) fn group_lines(groups: &[GroupSummary], tests: &[GroupTest]) -> Vec<S
             [] => "words only".to_owned(),
             verbs => verbs.join(", "),
         };
+        let verbs = (g.verb_model.as_ref())
+            .and_then(|v| v.trained_error_m)
+            .map_or(String::new(), |e| {
+                format!("; trained commands' error {:.1} cm", 100.0 * e)
+            });
         lines.push(format!(
-            "group {} ({} a rep, attended by {}; {gestures}): nouns {}, verbs {}; convergence {}",
+            "group {} ({} a rep, body {}, attended by {}; {gestures}): nouns {}, verbs {}; convergence {}{verbs}",
             g.name,
             g.robots,
+            g.body,
             g.caregiver_group,
             dist(&g.vocabulary.nouns),
             dist(&g.vocabulary.verbs),

@@ -108,9 +108,11 @@ pub fn command_text(setup: &Setup, trial: &Trial) -> String {
 }
 
 /// The verb model's summary of `robots`, if they have verb models.
-pub fn verb_summary(setup: &Setup, robots: &[RobotResult]) -> Option<VerbModelSummary> {
-    let results: Vec<_> = robots
-        .iter()
+pub fn verb_summary<'r>(
+    setup: &Setup,
+    robots: impl IntoIterator<Item = &'r RobotResult>,
+) -> Option<VerbModelSummary> {
+    let results: Vec<_> = (robots.into_iter())
         .filter_map(|r| r.verb_model.as_ref())
         .collect();
     if results.is_empty() {

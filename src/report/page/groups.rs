@@ -18,6 +18,7 @@ pub(super) fn groups_section(out: &mut String, conditions: &[ConditionSummary]) 
                 escape(&g.name),
                 g.robots.to_string(),
                 escape(&g.caregiver_group),
+                escape(&g.body),
                 match g.gestures.as_slice() {
                     [] => "words only".to_owned(),
                     verbs => escape(&verbs.join(", ")),
@@ -26,6 +27,9 @@ pub(super) fn groups_section(out: &mut String, conditions: &[ConditionSummary]) 
                 dist(&g.vocabulary.verbs),
                 phases.join(", "),
                 format!("{:.1}", g.waits),
+                (g.verb_model.as_ref())
+                    .and_then(|v| v.trained_error_m)
+                    .map_or("-".to_owned(), |e| format!("{:.1}", 100.0 * e)),
             ]
         })
         .collect();
@@ -40,11 +44,13 @@ pub(super) fn groups_section(out: &mut String, conditions: &[ConditionSummary]) 
             "robot group",
             "robots per repetition",
             "attended by",
+            "body",
             "gestures",
             "nouns",
             "verbs",
             "convergence",
             "waits",
+            "trained commands' error (cm)",
         ],
         &rows,
     );

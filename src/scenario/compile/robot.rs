@@ -262,7 +262,7 @@ fn load_arm(
             let body = crate::scenario::read_text(&path)
                 .map_err(|e| {
                     format!(
-                        "cannot read the robot description {}: {e} (robot.body is a URDF's \
+                        "cannot read the robot description {}: {e} (a body is a URDF's \
                          path relative to the scenario file, or {}, a bundled body)",
                         path.display(),
                         bodies::names()
