@@ -78,6 +78,18 @@ pub struct GroupTest {
     pub cohen_dz: Option<f64>,
 }
 
+impl GroupTest {
+    /// How the metric is shown to people: the factor from its unit and the unit's name
+    /// (metres are shown in millimetres; counts and iterations as they are).
+    pub fn shown_in(&self) -> (f64, &'static str) {
+        if self.metric.ends_with("_m") {
+            (1000.0, " mm")
+        } else {
+            (1.0, "")
+        }
+    }
+}
+
 /// How to read a measure from a robot's result (`None`: the robot has none).
 type Measure<'a> = Box<dyn Fn(&RobotResult) -> Option<f64> + 'a>;
 
@@ -303,19 +315,21 @@ pub(super) fn group_lines(groups: &[GroupSummary], tests: &[GroupTest]) -> Vec<S
     }
     let number = |v: Option<f64>| v.map_or("-".to_owned(), |v| format!("{v:.2}"));
     for t in tests {
-        let ci =
-            (t.difference_ci95).map_or("-".to_owned(), |[lo, hi]| format!("[{lo:.2}, {hi:.2}]"));
+        let (k, unit) = t.shown_in();
+        let ci = (t.difference_ci95).map_or("-".to_owned(), |[lo, hi]| {
+            format!("[{:.2}, {:.2}]{unit}", k * lo, k * hi)
+        });
         lines.push(format!(
-            "{}: {} vs {}, {} paired repetitions: means {:.2} vs {:.2}; paired t = {}, p = {:.2e}; difference {:.2}, 95 % CI {ci}; d_z {}",
+            "{}: {} vs {}, {} paired repetitions: means {:.2} vs {:.2}{unit}; paired t = {}, p = {:.2e}; difference {:.2}{unit}, 95 % CI {ci}; d_z {}",
             t.metric,
             t.a,
             t.b,
             t.n,
-            t.mean_a,
-            t.mean_b,
+            k * t.mean_a,
+            k * t.mean_b,
             number(t.t),
             t.p,
-            t.difference,
+            k * t.difference,
             number(t.cohen_dz),
         ));
     }

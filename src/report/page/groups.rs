@@ -58,16 +58,22 @@ pub(super) fn groups_section(out: &mut String, conditions: &[ConditionSummary]) 
     let rows: Vec<Vec<String>> = (conditions.iter())
         .flat_map(|c| c.group_tests.iter().map(move |t| (c, t)))
         .map(|(c, t)| {
+            let (k, unit) = t.shown_in();
             vec![
                 escape(&c.name),
                 escape(&t.metric),
                 format!("{} vs {}", escape(&t.a), escape(&t.b)),
                 t.n.to_string(),
-                format!("{:.2} vs {:.2}", t.mean_a, t.mean_b),
+                format!("{:.2} vs {:.2}{unit}", k * t.mean_a, k * t.mean_b),
                 number(t.t),
                 format!("{:.2e}", t.p),
                 (t.difference_ci95).map_or("-".to_owned(), |[lo, hi]| {
-                    format!("{:.2} [{lo:.2}, {hi:.2}]", t.difference)
+                    format!(
+                        "{:.2} [{:.2}, {:.2}]{unit}",
+                        k * t.difference,
+                        k * lo,
+                        k * hi
+                    )
                 }),
                 number(t.cohen_dz),
             ]
