@@ -202,6 +202,24 @@ fn a_mixed_population_resumes_with_its_groups() {
 }
 
 #[test]
+fn robots_of_two_bodies_resume_in_their_own_rapier_scenes() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = variant(
+        dir.path(),
+        "mixed_bodies.ron",
+        "bodies.ron",
+        &[("iterations: 300,", "iterations: 120,")],
+    );
+    resumes_to_the_same_bytes(
+        dir.path(),
+        &scenario,
+        &["--reps", "2", "--physics", "dynamic"],
+        30,
+        90,
+    );
+}
+
+#[test]
 fn a_run_in_dynamic_physics_resumes_with_its_rapier_scenes() {
     let dir = tempfile::tempdir().unwrap();
     let scenario = variant(

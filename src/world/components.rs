@@ -223,7 +223,7 @@ pub struct Attempt {
     pub reached: bool,
     /// The object the robot got by itself (a successful take).
     pub taken: Option<u8>,
-    /// The gesture's trajectory, an index into the scenario's `gestures` table.
+    /// The gesture's trajectory, an index into its body's `gestures` table.
     pub trajectory: Option<u16>,
 }
 
