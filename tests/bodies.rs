@@ -94,8 +94,14 @@ fn a_short_arm_never_reaches_what_lies_beyond_it() {
             }
         }
     }
-    assert!(far[0][1] > 0, "the long arm holds, gives or takes them: {far:?}");
-    assert!(far[1][0] > 0 && far[1][1] == 0, "the short arm tries, never reaches: {far:?}");
+    assert!(
+        far[0][1] > 0,
+        "the long arm holds, gives or takes them: {far:?}"
+    );
+    assert!(
+        far[1][0] > 0 && far[1][1] == 0,
+        "the short arm tries, never reaches: {far:?}"
+    );
 
     // Robot a has its own caregiver and table: it learns as beside a robot of its own body;
     // robot b does not.
@@ -120,7 +126,10 @@ fn a_group_learns_verbs_with_its_own_model_in_its_own_arm() {
         "paper_verbs.ron",
         ", body: Some(\"seven.urdf\"),
             verb_model: Some(VerbModel(hidden: 8, epochs: 3, training: Online))",
-        &[("epochs: 2000,", "epochs: 40,"), ("iterations: 400,", "iterations: 150,")],
+        &[
+            ("epochs: 2000,", "epochs: 40,"),
+            ("iterations: 400,", "iterations: 150,"),
+        ],
         Some(dir.path()),
     );
     let steps = setup.robot.trajectory_steps as usize;
@@ -152,14 +161,25 @@ fn a_group_learns_verbs_with_its_own_model_in_its_own_arm() {
     // Its demonstrations are trajectories of its own arm.
     let verbs = &state.robots[1].verbs.as_ref().unwrap().0;
     for d in verbs.demonstrations() {
-        let target = setup.body_of(1).target(d.trajectory).expect("a made gesture");
+        let target = setup
+            .body_of(1)
+            .target(d.trajectory)
+            .expect("a made gesture");
         assert_eq!(target.len(), steps * 7);
     }
 
     test_schedule().run(&mut world);
     let state = snapshot(&mut world);
-    assert_eq!(updates(&state, 0).0, 40, "the scenario's model trained at the end");
-    assert_eq!(updates(&state, 1).0, 3 * b.1, "the group's did not train again");
+    assert_eq!(
+        updates(&state, 0).0,
+        40,
+        "the scenario's model trained at the end"
+    );
+    assert_eq!(
+        updates(&state, 1).0,
+        3 * b.1,
+        "the group's did not train again"
+    );
 
     // Each group's verb model is measured on its own, and tested against the other's.
     let results = run(&setup);
@@ -168,7 +188,12 @@ fn a_group_learns_verbs_with_its_own_model_in_its_own_arm() {
     let bodies: Vec<&str> = condition.groups.iter().map(|g| g.body.as_str()).collect();
     assert_eq!(bodies, ["reachy_arm", "seven.urdf"]);
     let errors: Vec<f64> = (condition.groups.iter())
-        .map(|g| g.verb_model.as_ref().and_then(|v| v.trained_error_m).unwrap())
+        .map(|g| {
+            g.verb_model
+                .as_ref()
+                .and_then(|v| v.trained_error_m)
+                .unwrap()
+        })
         .collect();
     let tested = (condition.group_tests.iter())
         .find(|t| t.metric == "verb_model.trained_error_m")

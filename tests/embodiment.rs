@@ -32,7 +32,10 @@ fn every_gesture_made_records_its_trajectory() {
     spawn_rep(&mut world, 0);
     let mut tick = schedule();
     let mut takes = 0;
-    let expressions = setup.bodies[0].expressions.as_ref().expect("the body has antennas");
+    let expressions = setup.bodies[0]
+        .expressions
+        .as_ref()
+        .expect("the body has antennas");
     assert!(expressions.iter().all(|e| e.len() == 50));
     for _ in 0..300 {
         tick.run(&mut world);
@@ -52,7 +55,9 @@ fn every_gesture_made_records_its_trajectory() {
         let Some(index) = attempt.trajectory else {
             continue;
         };
-        let trajectory = setup.bodies[0].gestures[usize::from(index)].as_ref().unwrap();
+        let trajectory = setup.bodies[0].gestures[usize::from(index)]
+            .as_ref()
+            .unwrap();
         assert_eq!(
             (trajectory.angles.len(), trajectory.angles[0].len()),
             (50, 8)

@@ -306,7 +306,9 @@ fn the_groups_are_in_the_summary_the_report_and_the_text() {
     assert_eq!(run.status.code(), Some(0), "{}", common::text(&run.stderr));
     let text = common::text(&run.stdout);
     assert!(
-        text.contains("group beside_gesturer (1 a rep, body reachy_arm, attended by mixed; words only)"),
+        text.contains(
+            "group beside_gesturer (1 a rep, body reachy_arm, attended by mixed; words only)"
+        ),
         "{text}"
     );
     assert!(

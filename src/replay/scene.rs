@@ -144,8 +144,7 @@ impl Scene {
             scenario: setup.name.clone(),
             body: embodied.limb.as_deref().map(|(body, arm)| {
                 let named = &setup.robot_of(robot).antennas;
-                let antennas = [&named.0, &named.1]
-                    .map(|name| body.joint(name).ok());
+                let antennas = [&named.0, &named.1].map(|name| body.joint(name).ok());
                 let mut driven = arm.joints.clone();
                 driven.push(arm.gripper);
                 BodyView {

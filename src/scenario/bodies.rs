@@ -18,7 +18,10 @@ const BUNDLED: [(&str, &str); 2] = [
 
 /// The bundled bodies' names, quoted, e.g. `"reachy_arm" or "reachy_short_arm"`.
 pub fn names() -> String {
-    let quoted: Vec<String> = BUNDLED.iter().map(|(name, _)| format!("\"{name}\"")).collect();
+    let quoted: Vec<String> = BUNDLED
+        .iter()
+        .map(|(name, _)| format!("\"{name}\""))
+        .collect();
     quoted.join(" or ")
 }
 

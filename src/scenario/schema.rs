@@ -349,7 +349,10 @@ impl RobotGroup {
             ("gripper", self.gripper.clone()),
             ("cameras", self.cameras.as_ref().map(|c| format!("{c:?}"))),
             ("antennas", self.antennas.as_ref().map(|a| format!("{a:?}"))),
-            ("verb_model", self.verb_model.as_ref().map(VerbModel::summary)),
+            (
+                "verb_model",
+                self.verb_model.as_ref().map(VerbModel::summary),
+            ),
         ]
         .into_iter()
         .filter_map(|(field, value)| Some((field, value?)))

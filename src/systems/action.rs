@@ -177,10 +177,10 @@ pub fn place_objects(
     for (id, intent, attempt, percept, surroundings, mut reach, mut eyes, mut workspace) in
         &mut robots
     {
-        let body = setup.body_of(id.index);
         let Act::Gesture(gesture, target) = intent.act else {
             continue;
         };
+        let body = setup.body_of(id.index);
         let target = usize::from(target);
         if let Some(workspace) = workspace.as_deref_mut() {
             // Anything in the scene may have moved.
@@ -271,8 +271,7 @@ fn look(
     set(&mut reach.reachable, bit, reachable);
     set(&mut reach.judged, bit, judged);
     set(&mut reach.away, bit, place != Place::Known(object as u8));
-    if let (Some(plans), Some((limb, arm)), Place::Free(_)) = (plans, body.limb.as_deref(), place)
-    {
+    if let (Some(plans), Some((limb, arm)), Place::Free(_)) = (plans, body.limb.as_deref(), place) {
         let steps = setup.robot.trajectory_steps as usize;
         *plans = Gesture::ALL.map(|g| plan(limb, arm, g, at, &MotionScene::default(), steps).ok());
     }

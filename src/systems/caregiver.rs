@@ -126,12 +126,12 @@ pub fn tidy(
 ) {
     let setup = &rules.setup;
     for (id, percept, surroundings, mut reach, eyes, workspace) in &mut robots {
-        let body = setup.body_of(id.index);
         // In a rapier scene the caregiver also straightens what moved less than `MOVED`.
         let scene = workspace.is_some();
         if reach.away == 0 && !scene || !percept.caregiver_present {
             continue;
         }
+        let body = setup.body_of(id.index);
         for (i, &entity) in surroundings.0.iter().enumerate() {
             let bit = 1u64 << i;
             if reach.away & bit == 0 {

@@ -134,7 +134,12 @@ pub(super) fn setup(
 
 /// What `body` reaches and sees of `places`, with every gesture planned to each of them
 /// (`steps` samples each).
-fn embodied(body: Embodiment, places: &[PlaceSetup], scene: &MotionScene, steps: usize) -> BodySetup {
+fn embodied(
+    body: Embodiment,
+    places: &[PlaceSetup],
+    scene: &MotionScene,
+    steps: usize,
+) -> BodySetup {
     let Embodiment {
         name,
         arm,
@@ -144,8 +149,9 @@ fn embodied(body: Embodiment, places: &[PlaceSetup], scene: &MotionScene, steps:
     let at = |p: &PlaceSetup| p.position.as_dvec3();
     let reachable = (places.iter())
         .map(|p| {
-            (arm.as_ref())
-                .is_some_and(|(body, arm)| Ik::default().solve(body, &arm.chain, at(p), &[]).is_ok())
+            (arm.as_ref()).is_some_and(|(body, arm)| {
+                Ik::default().solve(body, &arm.chain, at(p), &[]).is_ok()
+            })
         })
         .collect();
     let seen = (places.iter())

@@ -25,7 +25,13 @@ pub(super) struct Embodiment {
 }
 
 /// The fields that make a robot's body.
-type BodyKey<'a> = (&'a str, &'a str, &'a str, &'a (String, String), &'a (String, String));
+type BodyKey<'a> = (
+    &'a str,
+    &'a str,
+    &'a str,
+    &'a (String, String),
+    &'a (String, String),
+);
 
 fn body_key(r: &Robot) -> BodyKey<'_> {
     (&r.body, &r.arm_tip, &r.gripper, &r.cameras, &r.antennas)

@@ -156,7 +156,9 @@ fn fits(source: &Setup, setup: &Setup) -> Result<(), String> {
     };
     if bodies(source) != bodies(setup) {
         let names = |s: &Setup| -> String {
-            let names: Vec<String> = (s.bodies.iter()).map(|b| format!("\"{}\"", b.name)).collect();
+            let names: Vec<String> = (s.bodies.iter())
+                .map(|b| format!("\"{}\"", b.name))
+                .collect();
             names.join(", ")
         };
         return Err(format!(

@@ -1,8 +1,8 @@
 //! Validation of the verb model and the test phase.
 
 use super::{Problems, check};
-use crate::scenario::{Scenario, VerbModel};
 use crate::scenario::locate::PathStep::Field;
+use crate::scenario::{Scenario, VerbModel};
 use crate::verbs::Training;
 
 /// Checks `verb_model` and `test_phase`.
