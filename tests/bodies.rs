@@ -207,3 +207,36 @@ fn a_group_learns_verbs_with_its_own_model_in_its_own_arm() {
     assert!((tested.mean_a - mean(0)).abs() < 1e-6 && (tested.mean_b - mean(1)).abs() < 1e-6);
     assert!((errors[0] - mean(0)).abs() < 1e-6, "{errors:?}");
 }
+
+#[test]
+fn a_group_body_without_the_scenarios_link_names_is_refused_where_the_group_names_it() {
+    let dir = tempfile::tempdir().unwrap();
+    // The bundled arm with its cameras named otherwise: `robot.cameras` is not in it.
+    let urdf = std::fs::read_to_string("assets/reachy_arm.urdf").unwrap();
+    let renamed = urdf.replace("\"left_camera\"", "\"l_eye\"");
+    assert_ne!(renamed, urdf);
+    std::fs::write(dir.path().join("eyes.urdf"), renamed).unwrap();
+    let population = "population: Population(robots: 1, caregivers: 1),";
+    let groups = "population: Population(robots: 2, caregivers: 2,
+        robot_groups: [RobotGroup(name: \"a\", count: 1), RobotGroup(name: \"b\", count: 1, body: Some(\"eyes.urdf\"))]),";
+    let src = common::edited("paper_motor.ron", &[(population, groups)]);
+    let file = dir.path().join("eyes.ron");
+    std::fs::write(&file, &src).unwrap();
+    let out = common::motorlex(&["check", file.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let line = src.lines().position(|l| l.contains("eyes.urdf")).unwrap() + 1;
+    let column = src
+        .lines()
+        .nth(line - 1)
+        .unwrap()
+        .find("Some(\"eyes")
+        .unwrap()
+        + 1;
+    let message = common::text(&out.stderr);
+    assert!(
+        message.contains(&format!(
+            "eyes.ron:{line}:{column}: the body has no camera link \"left_camera\" or \"right_camera\" (robot.cameras, which the group does not set)"
+        )),
+        "{message}"
+    );
+}

@@ -393,3 +393,25 @@ fn robot_caregivers_that_do_not_fit_are_refused_where_they_are_named() {
         &[],
     );
 }
+
+#[test]
+fn teachers_of_two_bodies_fit_a_world_with_those_bodies_only() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let one = "population: Population(robots: 1, caregivers: 1),";
+    let two = "population: Population(robots: 2, caregivers: 2,
+        robot_groups: [RobotGroup(name: \"long\", count: 1),
+            RobotGroup(name: \"short\", count: 1, body: Some(\"reachy_short_arm\"))]),";
+    let plain = "population: Population(robots: 2, caregivers: 2),";
+    let teachers = source_run(d, "bodies", &[(one, two)], &[]);
+    let alike = taught(d, "alike", &teachers, "", &[one, two]);
+    let check = motorlex(&["check", alike.to_str().unwrap()]);
+    assert_eq!(check.status.code(), Some(0), "{}", text(&check.stderr));
+    let unlike = taught(d, "unlike", &teachers, "", &[one, plain]);
+    refused(
+        &unlike,
+        "robot: Some(",
+        "another body (\"reachy_short_arm\", this scenario's \"reachy_arm\")",
+        &[],
+    );
+}

@@ -173,10 +173,7 @@ pub fn group_summaries(
                 },
                 waits: round(waits / members.len().max(1) as f64, 6),
                 body: setup.body_of(group.first).name.clone(),
-                verb_model: verb_summary(setup, members.iter().copied()).map(|mut v| {
-                    v.commands.clear();
-                    v
-                }),
+                verb_model: verb_summary(setup, members.iter().copied(), false),
             }
         })
         .collect()
@@ -300,7 +297,7 @@ pub(super) fn group_lines(groups: &[GroupSummary], tests: &[GroupTest]) -> Vec<S
         let verbs = (g.verb_model.as_ref())
             .and_then(|v| v.trained_error_m)
             .map_or(String::new(), |e| {
-                format!("; trained commands' error {:.1} cm", 100.0 * e)
+                format!("; trained commands' error {:.2} mm", 1000.0 * e)
             });
         lines.push(format!(
             "group {} ({} a rep, body {}, attended by {}; {gestures}): nouns {}, verbs {}; convergence {}{verbs}",

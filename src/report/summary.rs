@@ -393,7 +393,7 @@ pub fn summarize(setup: &Setup, reps: u32, results: &[WorldResults]) -> Report {
             vocabulary_growth: growth(setup, robots),
             qtable,
             population,
-            verb_model: verb_summary(setup, robots),
+            verb_model: verb_summary(setup, robots, true),
             lineage: lineage_summary(setup, batch),
             groups: group_summaries(setup, index, robots),
             group_tests: group_tests(setup, index, reps, robots),

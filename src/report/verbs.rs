@@ -62,7 +62,7 @@ pub struct VerbModelSummary {
     pub labels: f64,
     /// Distinct demonstrations per robot, mean.
     pub demonstrations: f64,
-    /// Robot 0 of rep 0, command by command.
+    /// Robot 0 of rep 0, command by command (none in a robot group's summary).
     pub commands: Vec<CommandSummary>,
 }
 
@@ -107,12 +107,18 @@ pub fn command_text(setup: &Setup, trial: &Trial) -> String {
     words.join(" ")
 }
 
-/// The verb model's summary of `robots`, if they have verb models.
+/// The verb model's summary of `robots`, if they have verb models, with the commands of the
+/// robot that kept its trials (robot 0 of repetition 0) where `commands` says so.
 pub fn verb_summary<'r>(
     setup: &Setup,
     robots: impl IntoIterator<Item = &'r RobotResult>,
+    commands: bool,
 ) -> Option<VerbModelSummary> {
-    let results: Vec<_> = (robots.into_iter())
+    let robots: Vec<&RobotResult> = (robots.into_iter())
+        .filter(|r| r.verb_model.is_some())
+        .collect();
+    let results: Vec<_> = robots
+        .iter()
         .filter_map(|r| r.verb_model.as_ref())
         .collect();
     if results.is_empty() {
@@ -134,16 +140,15 @@ pub fn verb_summary<'r>(
         .collect();
     let mean_of = |name: &str| spreads.get(name).map(|s| s.mean);
     let n = results.len() as f64;
-    let commands = results
-        .iter()
-        .find_map(|r| r.trials.as_ref())
-        .map(|trials| {
+    let kept = (robots.iter().filter(|_| commands))
+        .find_map(|r| Some((r.id.index, r.verb_model.as_ref()?.trials.as_ref()?)));
+    let commands = kept
+        .map(|(robot, trials)| {
             // Angles per step: a trial holds steps x joints angles and one path point a step.
             let joints = trials
                 .first()
                 .map_or(1, |t| t.angles.len() / t.path.len().max(1));
             let map = word_map(trials, joints);
-            // Only robot 0 of repetition 0 keeps its trials.
             let mm = |p: &[f64; 3]| p.map(|x| round(x, 4));
             trials
                 .iter()
@@ -155,7 +160,7 @@ pub fn verb_summary<'r>(
                     end_error_m: t.end_error().map(|e| round(e, 6)),
                     error_per_step_m: t.error.iter().map(|&e| round(e, 6)).collect(),
                     path: t.path.iter().map(mm).collect(),
-                    gesture_path: planned(setup.body_of(0), t)
+                    gesture_path: planned(setup.body_of(robot), t)
                         .map_or_else(Vec::new, |p| p.iter().map(mm).collect()),
                     pca_curve: map
                         .as_ref()

@@ -99,6 +99,20 @@ impl Setup {
         &self.bodies[body]
     }
 
+    /// The bodies of robots `robots` (indices of a repetition), each once, in `bodies` order.
+    pub fn bodies_in_use(&self, robots: std::ops::Range<u32>) -> Vec<&BodySetup> {
+        let mut used: Vec<usize> = match &self.groups {
+            None => vec![0],
+            Some(g) => (g.robots.iter())
+                .filter(|r| r.first < robots.end && robots.start < r.first + r.count)
+                .map(|r| r.body)
+                .collect(),
+        };
+        used.sort_unstable();
+        used.dedup();
+        used.into_iter().map(|b| &self.bodies[b]).collect()
+    }
+
     /// The verb model of robot `robot` (an index of a repetition): its group's, or the
     /// scenario's.
     pub fn verb_model_of(&self, robot: u32) -> Option<&VerbModel> {
@@ -108,11 +122,11 @@ impl Setup {
         }
     }
 
-    /// Whether the verb model of some robot satisfies `trains`.
-    pub fn some_verb_model(&self, trains: impl Fn(&VerbModel) -> bool) -> bool {
+    /// Whether the verb model of some robot satisfies `holds`.
+    pub fn any_verb_model(&self, holds: impl Fn(&VerbModel) -> bool) -> bool {
         match &self.groups {
-            None => self.verb_model.as_ref().is_some_and(trains),
-            Some(g) => (g.robots.iter()).any(|r| r.verb_model.as_ref().is_some_and(&trains)),
+            None => self.verb_model.as_ref().is_some_and(holds),
+            Some(g) => (g.robots.iter()).any(|r| r.verb_model.as_ref().is_some_and(&holds)),
         }
     }
 

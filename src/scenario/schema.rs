@@ -249,7 +249,7 @@ pub struct Population {
 }
 
 /// Robots that differ from the scenario's `robot` in the fields given here (`None`: as
-/// `robot` says, or the condition's gestures).
+/// `robot` says, the condition's gestures, or the scenario's `verb_model`).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RobotGroup {
@@ -320,15 +320,6 @@ impl RobotGroup {
         r.cameras = self.cameras.clone().unwrap_or(r.cameras);
         r.antennas = self.antennas.clone().unwrap_or(r.antennas);
         r
-    }
-
-    /// Whether the group's robots have a body other than the scenario's `robot` fields give.
-    pub fn own_body(&self) -> bool {
-        self.body.is_some()
-            || self.arm_tip.is_some()
-            || self.gripper.is_some()
-            || self.cameras.is_some()
-            || self.antennas.is_some()
     }
 
     /// The `robot` fields this group sets, each with its value as text, in field order.
@@ -464,9 +455,9 @@ pub enum MemoryScope {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Robot {
-    /// The robot's body: `"reachy_arm"`, the Reachy-like body compiled into the binary
-    /// (`assets/reachy_arm.urdf`), or else the path of a URDF file, relative to the scenario
-    /// file. Objects' positions are in its root frame; an object its arm cannot reach
+    /// The robot's body: a body compiled into the binary (`"reachy_arm"`, the Reachy-like
+    /// body of `assets/reachy_arm.urdf`, or `"reachy_short_arm"`), or else the path of a URDF
+    /// file, relative to the scenario file. Objects' positions are in its root frame; an object its arm cannot reach
     /// (inverse kinematics) cannot be held, given or taken.
     pub body: String,
     /// The link at the end of the arm that gestures move.

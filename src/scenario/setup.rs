@@ -57,7 +57,8 @@ pub struct Setup {
     /// The robots' bodies: the scenario's `robot.body` first, then each other body a robot
     /// group has (see [`Setup::body_of`]).
     pub bodies: Vec<BodySetup>,
-    /// The verb model, if the scenario grounds verbs in the arm.
+    /// The scenario's verb model, if it grounds verbs in the arm: with it the verb systems
+    /// run; a robot's own model is [`Setup::verb_model_of`] (its group's, or this one).
     pub verb_model: Option<VerbModel>,
     /// The test phase's command for every (gesture, object), if there is a test phase.
     pub commands: Option<Phrasebook>,
@@ -144,7 +145,8 @@ pub struct BodySetup {
 impl BodySetup {
     /// The index in `gestures` and `targets` of `gesture` made to place `place`.
     pub fn plan_index(&self, gesture: Gesture, place: usize) -> usize {
-        gesture as usize * self.reachable.len() + place
+        let places = self.gestures.len() / Gesture::ALL.len();
+        gesture as usize * places + place
     }
 
     /// `gesture` planned to place `place` (an object's home when `place` is its index).

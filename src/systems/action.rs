@@ -95,7 +95,7 @@ pub fn act(
 pub(super) struct Aim<'a> {
     /// The gesture planned to where the target stands (`None` where the arm cannot make it).
     pub(super) planned: Option<&'a Trajectory>,
-    /// At one of the scenario's places, the plan's index in the scenario's table of gestures.
+    /// At one of the scenario's places, the plan's index in its body's table of gestures.
     pub(super) plan: Option<u16>,
     /// Whether the gesture can be made: it needs no reach, or the target is on the table and
     /// within the arm's reach, whatever the robot judged.
@@ -109,12 +109,12 @@ impl<'a> Aim<'a> {
     }
 }
 
-/// Aims `gesture` at object `target` with arm `body`: an object that is not away (see [`Reach::away`])
-/// stands at its home; `plans` are the robot's plans to objects at free places (dynamic
-/// physics), by object.
+/// Aims `gesture` at object `target` with the robot's body `own`: an object that is not away
+/// (see [`Reach::away`]) stands at its home; `plans` are the robot's plans to objects at free
+/// places (dynamic physics), by object.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn aim<'a>(
-    body: &'a BodySetup,
+    own: &'a BodySetup,
     gesture: Gesture,
     target: u8,
     percept: &Percept,
@@ -134,8 +134,8 @@ pub(super) fn aim<'a>(
     };
     let (planned, plan) = match place {
         Place::Known(p) => (
-            body.plan(gesture, usize::from(p)),
-            Some(body.plan_index(gesture, usize::from(p)) as u16),
+            own.plan(gesture, usize::from(p)),
+            Some(own.plan_index(gesture, usize::from(p)) as u16),
         ),
         Place::Free(_) => (
             plans.and_then(|p| p.get(object)?[gesture as usize].as_ref()),
@@ -180,7 +180,7 @@ pub fn place_objects(
         let Act::Gesture(gesture, target) = intent.act else {
             continue;
         };
-        let body = setup.body_of(id.index);
+        let own = setup.body_of(id.index);
         let target = usize::from(target);
         if let Some(workspace) = workspace.as_deref_mut() {
             // Anything in the scene may have moved.
@@ -195,7 +195,7 @@ pub fn place_objects(
                     let plans = &mut workspace.plans[i];
                     *plans = Default::default();
                     let plans = (!percept.caregiver_present).then_some(plans);
-                    look(setup, body, &mut reach, &mut eyes, plans, i, whereabouts.0);
+                    look(setup, own, &mut reach, &mut eyes, plans, i, whereabouts.0);
                 }
             }
             continue;
@@ -216,7 +216,7 @@ pub fn place_objects(
         });
         if now != whereabouts.0 {
             whereabouts.0 = now;
-            look(setup, body, &mut reach, &mut eyes, None, target, now);
+            look(setup, own, &mut reach, &mut eyes, None, target, now);
         }
     }
 }
@@ -236,13 +236,13 @@ fn settled(setup: &Setup, at: DVec3) -> Place {
         })
 }
 
-/// The robot, with body `body`, looks at object `object` now at `place`: whether both cameras see it, whether it
-/// judges it within reach (a fresh stereo estimate; a home as at the first look), and whether
-/// the arm can reach it. At a free place (dynamic physics) every gesture is planned there, into
-/// `plans`, if given.
+/// The robot, of body `own`, looks at object `object` now at `place`: whether both cameras see
+/// it, whether it judges it within reach (a fresh stereo estimate; a home as at the first
+/// look), and whether the arm can reach it. At a free place (dynamic physics) every gesture is
+/// planned there, into `plans`, if given.
 fn look(
     setup: &Setup,
-    body: &BodySetup,
+    own: &BodySetup,
     reach: &mut Reach,
     eyes: &mut Eyes,
     plans: Option<&mut [Option<Trajectory>; 4]>,
@@ -251,17 +251,17 @@ fn look(
 ) {
     let at = setup.position(place);
     let (seen, reachable) = match place {
-        Place::Known(p) => (body.seen[usize::from(p)], body.reachable[usize::from(p)]),
+        Place::Known(p) => (own.seen[usize::from(p)], own.reachable[usize::from(p)]),
         Place::Free(_) => {
-            let seen = body.eyes.is_none_or(|e| e.rig.project(at).is_some());
-            let reachable = body
+            let seen = own.eyes.is_none_or(|e| e.rig.project(at).is_some());
+            let reachable = own
                 .limb
                 .as_deref()
                 .is_some_and(|(body, arm)| Ik::default().solve(body, &arm.chain, at, &[]).is_ok());
             (seen, reachable)
         }
     };
-    let judged = match (place, body.eyes) {
+    let judged = match (place, own.eyes) {
         (Place::Known(p), _) if usize::from(p) < setup.objects.len() => eyes.homes & (1 << p) != 0,
         (_, Some(e)) => e.looks_within(at, &mut eyes.rng),
         (_, None) => reachable,
@@ -271,7 +271,7 @@ fn look(
     set(&mut reach.reachable, bit, reachable);
     set(&mut reach.judged, bit, judged);
     set(&mut reach.away, bit, place != Place::Known(object as u8));
-    if let (Some(plans), Some((limb, arm)), Place::Free(_)) = (plans, body.limb.as_deref(), place) {
+    if let (Some(plans), Some((limb, arm)), Place::Free(_)) = (plans, own.limb.as_deref(), place) {
         let steps = setup.robot.trajectory_steps as usize;
         *plans = Gesture::ALL.map(|g| plan(limb, arm, g, at, &MotionScene::default(), steps).ok());
     }

@@ -206,7 +206,7 @@ pub fn has_verb_model(rules: Res<Rules>) -> bool {
 
 /// Gate: some robot's verb model trains once, at the end of training.
 pub fn trains_at_end(rules: Res<Rules>) -> bool {
-    (rules.setup).some_verb_model(|m| m.training == Training::AtEnd)
+    (rules.setup).any_verb_model(|m| m.training == Training::AtEnd)
 }
 
 /// Gate: the scenario has a test phase of commands, and every robot an arm to execute them.

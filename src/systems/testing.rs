@@ -75,8 +75,8 @@ pub fn execute_commands(
         mut trials,
         mut workspace,
     )| {
-        let embodied = setup.body_of(id.index);
-        let (body, arm) = (embodied.limb.as_deref()).expect("a robot with Verbs has an arm");
+        let own = setup.body_of(id.index);
+        let (body, arm) = (own.limb.as_deref()).expect("a robot with Verbs has an arm");
         let shape = verbs.0.model().shape();
         let phrases: Vec<Phrase> = commands.0.iter().map(|c| c.words.clone()).collect();
         trials.0 = PASS.with_borrow_mut(|pass| {
@@ -103,7 +103,7 @@ pub fn execute_commands(
                     };
                     let planned = match (command.kind, command.gesture, command.object) {
                         (CommandKind::Trained | CommandKind::Novel, Some(g), Some(o)) => {
-                            embodied.plan(g, usize::from(o))
+                            own.plan(g, usize::from(o))
                         }
                         _ => None,
                     };

@@ -42,7 +42,7 @@ pub struct Demonstration {
     pub gesture: Gesture,
     /// The object it was aimed at.
     pub object: u8,
-    /// The trajectory made, an index into the scenario's gesture table.
+    /// The trajectory made, an index into its robot's body's gesture table.
     pub trajectory: u16,
 }
 

@@ -29,7 +29,7 @@ pub(super) fn groups_section(out: &mut String, conditions: &[ConditionSummary]) 
                 format!("{:.1}", g.waits),
                 (g.verb_model.as_ref())
                     .and_then(|v| v.trained_error_m)
-                    .map_or("-".to_owned(), |e| format!("{:.1}", 100.0 * e)),
+                    .map_or("-".to_owned(), |e| format!("{:.2}", 1000.0 * e)),
             ]
         })
         .collect();
@@ -50,7 +50,7 @@ pub(super) fn groups_section(out: &mut String, conditions: &[ConditionSummary]) 
             "verbs",
             "convergence",
             "waits",
-            "trained commands' error (cm)",
+            "trained commands' error (mm)",
         ],
         &rows,
     );

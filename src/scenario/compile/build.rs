@@ -1,7 +1,7 @@
 //! From a valid scenario to the [`Setup`] worlds are built from: the dictionary, the places
 //! objects can stand, every gesture planned to every place, and the phrasebooks.
 
-use super::robot::Embodiment;
+use super::robot::{Bodies, Embodiment};
 use crate::caregiver::Phrasebook;
 use crate::kinematics::Ik;
 use crate::lexicon::{Dictionary, Gesture, WordKind};
@@ -14,13 +14,9 @@ use crate::scenario::setup::{
 use glam::{DVec3, Vec3};
 use std::sync::Arc;
 
-/// The setup of `s`, a scenario without problems, with its robots' `bodies` (the scenario's
-/// first) and its `conditions`.
-pub(super) fn setup(
-    s: &Scenario,
-    bodies: Vec<Embodiment>,
-    conditions: Vec<ConditionSetup>,
-) -> Setup {
+/// The setup of `s`, a scenario without problems, with its robots' `bodies` and its
+/// `conditions`.
+pub(super) fn setup(s: &Scenario, bodies: Bodies, conditions: Vec<ConditionSetup>) -> Setup {
     let (r, c, pop) = (&s.robot, &s.caregiver, &s.population);
     let mut dictionary = Dictionary::new();
     let proto_words = s
@@ -63,7 +59,8 @@ pub(super) fn setup(
             taken_to,
         })
         .collect();
-    let bodies = (bodies.into_iter())
+    let Bodies { loaded, of_group } = bodies;
+    let bodies = (loaded.into_iter())
         .map(|body| embodied(body, &places, &scene, r.trajectory_steps as usize))
         .collect();
     let verbs = Gesture::ALL.map(|g| dictionary.intern(g.verb(), WordKind::Verb(g)));
@@ -120,7 +117,7 @@ pub(super) fn setup(
         bodies,
         verb_model: s.verb_model.clone(),
         commands,
-        groups: super::groups::build(s, &caregiver),
+        groups: super::groups::build(s, &caregiver, &of_group),
         tutors: None,
         caregiver,
         conditions,

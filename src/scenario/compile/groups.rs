@@ -2,7 +2,7 @@
 //! add up to the population.
 
 use super::caregiver::{habits, schedule};
-use super::robot::{self, learning};
+use super::robot::learning;
 use super::verbs;
 use super::{Problems, check, listed_once};
 use crate::scenario::locate::PathStep::{self, Field, Index};
@@ -162,9 +162,10 @@ pub(super) fn validate(s: &Scenario, p: &mut Problems) {
     );
 }
 
-/// The groups of a validated scenario, none without robot groups; caregivers without groups
-/// of their own form one group, with the scenario's habits, that attends every robot group.
-pub(super) fn build(s: &Scenario, caregiver: &CaregiverParams) -> Option<Groups> {
+/// The groups of a validated scenario, none without robot groups, each robot group with its
+/// body `bodies[group]`; caregivers without groups of their own form one group, with the
+/// scenario's habits, that attends every robot group.
+pub(super) fn build(s: &Scenario, caregiver: &CaregiverParams, bodies: &[usize]) -> Option<Groups> {
     let pop = &s.population;
     if pop.robot_groups.is_empty() {
         return None;
@@ -190,7 +191,6 @@ pub(super) fn build(s: &Scenario, caregiver: &CaregiverParams) -> Option<Groups>
             .collect()
     };
     let robot_firsts = firsts(pop.robot_groups.iter().map(|g| g.count).collect());
-    let bodies = robot::bodies(s).1;
     let robots = (pop.robot_groups.iter().zip(robot_firsts).enumerate())
         .map(|(i, (g, first))| RobotGroupSetup {
             name: g.name.clone(),

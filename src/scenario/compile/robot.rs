@@ -37,41 +37,53 @@ fn body_key(r: &Robot) -> BodyKey<'_> {
     (&r.body, &r.arm_tip, &r.gripper, &r.cameras, &r.antennas)
 }
 
-/// The distinct bodies of `s`'s robots, each with the robot group that first has it (`None`:
-/// the scenario's `robot`, always first), and the index among them of each robot group's body.
-pub(super) fn bodies(s: &Scenario) -> (Vec<(Option<usize>, Robot)>, Vec<usize>) {
-    let mut distinct = vec![(None, s.robot.clone())];
-    let mut of_group = Vec::new();
-    for (i, g) in s.population.robot_groups.iter().enumerate() {
-        let robot = g.robot(&s.robot);
-        let found = (distinct.iter()).position(|(_, r)| body_key(r) == body_key(&robot));
-        of_group.push(found.unwrap_or_else(|| {
-            distinct.push((Some(i), robot));
-            distinct.len() - 1
-        }));
-    }
-    (distinct, of_group)
+/// Every robot's body, loaded: the distinct bodies, the scenario's `robot` first, and which
+/// of them each robot group has.
+pub(super) struct Bodies {
+    /// Each distinct body, loaded.
+    pub loaded: Vec<Embodiment>,
+    /// The index in `loaded` of each robot group's body, in group order.
+    pub of_group: Vec<usize>,
 }
 
-/// Checks `robot`, loading every robot's body (see [`bodies`]): a bundled one by name, or the
-/// file it names (relative to `scenario_path`).
-pub(super) fn validate(s: &Scenario, scenario_path: &Path, p: &mut Problems) -> Vec<Embodiment> {
+/// Checks `robot`, and loads every robot's body: a bundled one by name, or the file it names
+/// (relative to `scenario_path`). Groups whose five body fields are the same share one body.
+pub(super) fn validate(s: &Scenario, scenario_path: &Path, p: &mut Problems) -> Bodies {
     let r = &s.robot;
     let at = |f| vec![Field("robot"), Field(f)];
-    let bodies = (bodies(s).0.iter())
-        .map(|(group, robot)| {
-            let at = |f: &'static str| match group {
-                None => vec![Field("robot"), Field(f)],
-                Some(i) => vec![
-                    Field("population"),
-                    Field("robot_groups"),
-                    Index(*i),
-                    Field(f),
-                ],
-            };
-            embody(robot, &s.objects, scenario_path, &at, p)
-        })
+    let mut loaded = vec![embody(r, &s.objects, scenario_path, &at, p)];
+    let mut keys = vec![body_key(r)];
+    let mut of_group = Vec::new();
+    let robots: Vec<Robot> = (s.population.robot_groups.iter())
+        .map(|g| g.robot(r))
         .collect();
+    for (i, (g, robot)) in s.population.robot_groups.iter().zip(&robots).enumerate() {
+        if let Some(found) = keys.iter().position(|k| *k == body_key(robot)) {
+            of_group.push(found);
+            continue;
+        }
+        let group = |f| {
+            let at = vec![Field("population"), Field("robot_groups"), Index(i)];
+            [at, vec![Field(f)]].concat()
+        };
+        let before = p.len();
+        loaded.push(embody(robot, &s.objects, scenario_path, &group, p));
+        // A field the group does not set is the scenario's: said, and located at the group.
+        let sets: Vec<&str> = g.fields_set().into_iter().map(|(f, _)| f).collect();
+        for (path, message) in &mut p[before..] {
+            if let Some(&PathStep::Field(f)) = path.last()
+                && !sets.contains(&f)
+            {
+                path.pop();
+                if sets.contains(&"body") {
+                    path.push(Field("body"));
+                }
+                message.push_str(&format!(" (robot.{f}, which the group does not set)"));
+            }
+        }
+        keys.push(body_key(robot));
+        of_group.push(loaded.len() - 1);
+    }
     check(
         p,
         r.pixel_noise >= 0.0 && r.pixel_noise.is_finite(),
@@ -119,7 +131,7 @@ pub(super) fn validate(s: &Scenario, scenario_path: &Path, p: &mut Problems) -> 
     for (field, problem) in learning(r, s.proto_words.len()) {
         p.push((at(field), problem));
     }
-    bodies
+    Bodies { loaded, of_group }
 }
 
 /// Loads the body `r` describes, with its eyes and antennas; a problem is located at the

@@ -7,7 +7,7 @@ use crate::checkpoint::{self, Checkpoint};
 use crate::experiment::Progress;
 use crate::lexicon::Dictionary;
 use crate::scenario::locate::PathStep::Field;
-use crate::scenario::setup::Setup;
+use crate::scenario::setup::{BodySetup, Setup};
 use crate::scenario::{Scenario, Trained, Tutors, sweep};
 use crate::teacher::Teacher;
 use crate::world::RobotId;
@@ -148,24 +148,20 @@ fn fits(source: &Setup, setup: &Setup) -> Result<(), String> {
             source.needs, setup.needs
         ));
     }
-    // Compared as compiled: a copy of the same URDF is the same body.
-    let bodies = |s: &Setup| -> Vec<String> {
-        (s.bodies.iter())
-            .map(|b| format!("{:?}", (&b.limb, &b.eyes)))
-            .collect()
-    };
-    if bodies(source) != bodies(setup) {
-        let names = |s: &Setup| -> String {
-            let names: Vec<String> = (s.bodies.iter())
-                .map(|b| format!("\"{}\"", b.name))
-                .collect();
-            names.join(", ")
-        };
-        return Err(format!(
-            "its robots have another body ({}, this scenario's {})",
-            names(source),
-            names(setup)
-        ));
+    // A teacher has one of the bodies of this scenario's robots, compared as compiled (a
+    // copy of the same URDF is the same body).
+    let compiled = |b: &BodySetup| format!("{:?}", (&b.limb, &b.eyes));
+    let here = setup.bodies_in_use(0..setup.population.robots);
+    let teachers = setup.population.caregivers.min(source.population.robots);
+    for taught in source.bodies_in_use(0..teachers) {
+        if !here.iter().any(|b| compiled(b) == compiled(taught)) {
+            let names: Vec<String> = here.iter().map(|b| format!("\"{}\"", b.name)).collect();
+            return Err(format!(
+                "its robots have another body (\"{}\", this scenario's {})",
+                taught.name,
+                names.join(", ")
+            ));
+        }
     }
     let objects = |s: &Setup| -> Vec<(String, u8)> {
         (s.objects.iter())
