@@ -201,40 +201,25 @@ fn a_mixed_population_resumes_with_its_groups() {
     );
 }
 
+/// Bundled scenario `file`, cut to 120 iterations, 2 repetitions in dynamic physics,
+/// checkpointed every 30 steps, stopped after step 90 and resumed: the same bytes as a run
+/// straight through.
+fn resumes_in_dynamic_physics(file: &str) {
+    let dir = tempfile::tempdir().unwrap();
+    let cut = [("iterations: 300,", "iterations: 120,")];
+    let scenario = variant(dir.path(), file, "short.ron", &cut);
+    let flags = ["--reps", "2", "--physics", "dynamic"];
+    resumes_to_the_same_bytes(dir.path(), &scenario, &flags, 30, 90);
+}
+
 #[test]
 fn robots_of_two_bodies_resume_in_their_own_rapier_scenes() {
-    let dir = tempfile::tempdir().unwrap();
-    let scenario = variant(
-        dir.path(),
-        "mixed_bodies.ron",
-        "bodies.ron",
-        &[("iterations: 300,", "iterations: 120,")],
-    );
-    resumes_to_the_same_bytes(
-        dir.path(),
-        &scenario,
-        &["--reps", "2", "--physics", "dynamic"],
-        30,
-        90,
-    );
+    resumes_in_dynamic_physics("mixed_bodies.ron");
 }
 
 #[test]
 fn a_run_in_dynamic_physics_resumes_with_its_rapier_scenes() {
-    let dir = tempfile::tempdir().unwrap();
-    let scenario = variant(
-        dir.path(),
-        "paper_motor.ron",
-        "short.ron",
-        &[("iterations: 300,", "iterations: 120,")],
-    );
-    resumes_to_the_same_bytes(
-        dir.path(),
-        &scenario,
-        &["--reps", "2", "--physics", "dynamic"],
-        30,
-        90,
-    );
+    resumes_in_dynamic_physics("paper_motor.ron");
 }
 
 #[test]

@@ -1,8 +1,7 @@
 //! Mixed populations: the compiled robot and caregiver groups, and what each robot and
 //! caregiver of a world is by its index.
 
-use super::setup::BodySetup;
-use super::setup::{CaregiverParams, Setup};
+use super::setup::{BodySetup, CaregiverParams, Setup};
 use super::{MemoryScope, Robot, VerbModel};
 use crate::caregiver::PresenceSchedule;
 use crate::lexicon::Gesture;

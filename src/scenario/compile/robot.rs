@@ -24,7 +24,7 @@ pub(super) struct Embodiment {
     pub expressions: Option<[Vec<[f64; 2]>; 2]>,
 }
 
-/// The fields that make a robot's body.
+/// The fields that make a robot's body: its URDF, arm tip, gripper, cameras and antennas.
 type BodyKey<'a> = (
     &'a str,
     &'a str,
@@ -33,6 +33,7 @@ type BodyKey<'a> = (
     &'a (String, String),
 );
 
+/// The fields of `r` that make its body.
 fn body_key(r: &Robot) -> BodyKey<'_> {
     (&r.body, &r.arm_tip, &r.gripper, &r.cameras, &r.antennas)
 }
