@@ -12,9 +12,9 @@ pub const PARAMETER: &str = "generation";
 
 /// The points of `point`'s generations, in order (the point itself without generations).
 /// Generation 0 makes its conditions' founder gestures, with the scenario's caregivers (an
-/// earlier run's robots, where `caregiver.robot` names them); every
-/// later generation has one caregiver per teacher (a robot of the generation before, see
-/// [`Teachers`]) and random streams of its own.
+/// earlier run's robots, where `caregiver.robot` names them); every later generation has one
+/// caregiver per teacher (a robot of the generation before, see [`Teachers`]) and random
+/// streams of its own.
 pub fn expand(point: Point) -> Vec<Point> {
     let Some(generation) = point.setup.generation else {
         return vec![point];
@@ -59,9 +59,9 @@ pub fn expand(point: Point) -> Vec<Point> {
 }
 
 /// A later generation's teachers as the one caregiver group of a mixed population (none
-/// without groups): every
-/// robot group attended, in index order, so that robot i is dealt as without groups; the
-/// scenario's caregiver habits, capacity and memory (caregiver groups are generation 0's).
+/// without groups): every robot group attended, in index order, so that robot i is dealt as
+/// without groups; the scenario's caregiver habits, capacity and memory (caregiver groups are
+/// generation 0's).
 fn teachers_group(setup: &Setup, caregivers: u32) -> Option<CaregiverGroupSetup> {
     let groups = setup.groups.as_ref()?;
     Some(CaregiverGroupSetup {

@@ -114,12 +114,8 @@ fn source_setup(found: &Checkpoint, point: u32) -> Result<Setup, String> {
         )
     })?;
     let mut points = sweep::expand(&scenario, &scenario.sweep).map_err(|problems| {
-        let all: Vec<&str> = problems.iter().map(|(_, m)| m.as_str()).collect();
-        format!(
-            "its scenario {}'s sweep: {}",
-            run.scenario.display(),
-            all.join("; ")
-        )
+        let all = joined(&problems);
+        format!("its scenario {}'s sweep: {all}", run.scenario.display())
     })?;
     let count = points.len();
     if point as usize >= count {
@@ -131,13 +127,18 @@ fn source_setup(found: &Checkpoint, point: u32) -> Result<Setup, String> {
     }
     let (_, scenario) = points.swap_remove(point as usize);
     super::build_untrained(&scenario, &run.scenario).map_err(|problems| {
-        let all: Vec<&str> = problems.iter().map(|(_, m)| m.as_str()).collect();
+        let all = joined(&problems);
         format!(
-            "its scenario {} no longer compiles: {}",
-            run.scenario.display(),
-            all.join("; ")
+            "its scenario {} no longer compiles: {all}",
+            run.scenario.display()
         )
     })
+}
+
+/// The messages of `problems`, without their places, one after the other.
+fn joined(problems: &Problems) -> String {
+    let all: Vec<&str> = problems.iter().map(|(_, m)| m.as_str()).collect();
+    all.join("; ")
 }
 
 /// Why the robots of `source` cannot care for the robots of `setup`, if they cannot.
