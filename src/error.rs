@@ -75,6 +75,9 @@ pub enum Error {
     /// missing, damaged or mismatched checkpoint).
     #[error("{0}")]
     Checkpoint(#[from] crate::checkpoint::CheckpointError),
+    /// Shards cannot be merged into a run (exit code 2).
+    #[error("{0}")]
+    Merge(#[from] crate::cli::MergeError),
     /// Writing the results failed (exit code 1).
     #[error("cannot write {path}: {source}")]
     Output {
@@ -89,7 +92,7 @@ impl Error {
     /// The process exit code for this error: 2 for bad input, 1 for internal failures.
     pub fn exit_code(&self) -> u8 {
         match self {
-            Error::Input(_) | Error::Usage(_) | Error::OutputFolder { .. } => 2,
+            Error::Input(_) | Error::Usage(_) | Error::OutputFolder { .. } | Error::Merge(_) => 2,
             Error::Checkpoint(e) if !e.is_internal() => 2,
             Error::Output { .. } | Error::ThreadPool { .. } | Error::Checkpoint(_) => 1,
         }

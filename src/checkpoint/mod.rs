@@ -11,14 +11,14 @@ mod file;
 
 pub use file::{CheckpointError, Found, Writer, decode, latest, list, read};
 
-use crate::experiment::ExperimentState;
+use crate::experiment::{ExperimentState, Shard};
 use crate::physics::Physics;
 use crate::scenario::Setup;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
 /// The version of the checkpoint format; a checkpoint of another version is refused.
-pub const FORMAT_VERSION: u32 = 5;
+pub const FORMAT_VERSION: u32 = 6;
 
 /// How a checkpoint is encoded.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
@@ -76,14 +76,17 @@ pub struct RunSpec {
     pub reps: Option<u32>,
     /// `--physics`, if given.
     pub physics: Option<Physics>,
-    /// Steps between checkpoints, at least 1.
-    pub every: u64,
+    /// Steps between checkpoints, at least 1; `None` where the run writes only the
+    /// checkpoint of its end (a shard's results).
+    pub every: Option<u64>,
     /// Which checkpoints are kept.
     pub keep: Keep,
     /// How they are encoded.
     pub format: Format,
     /// Where the run was forked from, if it was.
     pub origin: Option<Origin>,
+    /// The share of the repetitions it plays (`--shard`; [`Shard::WHOLE`] for all of them).
+    pub shard: Shard,
 }
 
 /// What a checkpoint says of itself.

@@ -167,7 +167,12 @@ pub(super) fn prepare(
     };
     let mut points = scenario::plan(&spec.scenario, &source).map_err(changed)?;
     run::override_points(&mut points, spec.seed, spec.reps, spec.physics)?;
-    run::fits(&points, (&spec.scenario, &source), threads, true)?;
+    run::fits(
+        &points,
+        (&spec.scenario, &source),
+        (spec.shard, threads),
+        true,
+    )?;
     // A caregiver carries its condition's presence schedule: the changed one replaces it.
     for job in &mut from.state.jobs {
         if let Progress::Running(world) = &mut job.progress {
@@ -197,7 +202,7 @@ pub(super) fn prepare(
         points,
         dir: out,
         threads,
-        checkpoints: Some(spec),
+        spec: Some(spec),
         from: Some(from),
         // A fork's repetitions ran their first steps under other rules: run again from the
         // start, they would not be the fork's.

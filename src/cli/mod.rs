@@ -3,16 +3,19 @@
 
 mod describe;
 mod fork;
+mod merge;
 mod run;
 mod snapshot;
 
 use crate::checkpoint::{self, Format, Keep, RunSpec};
 use crate::error::Error;
+use crate::experiment::Shard;
 use crate::kinematics::Body;
 use crate::physics::Physics;
 use crate::scenario::{self, bodies};
 use clap::{Parser, Subcommand};
 use describe::{describe, describe_body, robot_iterations};
+pub use merge::MergeError;
 use std::path::PathBuf;
 
 /// Simulates robots that learn nouns and verbs from a caregiver.
@@ -57,12 +60,32 @@ pub enum Task {
         /// How checkpoints are written: bin (compact) or ron (to read by eye).
         #[arg(long, value_enum)]
         checkpoint_format: Option<Format>,
+        /// Play shard I of N: one N-th of the repetitions of every point and condition, its
+        /// results left in OUT/checkpoint/ for `motorlex merge` (I from 1 to N).
+        #[arg(long, value_name = "I/N")]
+        shard: Option<Shard>,
         /// Write over the files of an earlier run in the output folder.
         #[arg(long)]
         force: bool,
         /// Which repetition replay.html replays.
         #[command(flatten)]
         replay: ReplayFlags,
+    },
+    /// Join the folders of a run's shards (`run --shard I/N`, every I once) into the outputs
+    /// the whole run would have written.
+    Merge {
+        /// The shards' output folders, in any order.
+        #[arg(required = true, num_args = 1..)]
+        dirs: Vec<PathBuf>,
+        /// The whole run's output folder.
+        #[arg(long)]
+        out: PathBuf,
+        /// Worker threads for the summaries (default: all cores); results do not depend on it.
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Write over the files of an earlier run in the output folder.
+        #[arg(long)]
+        force: bool,
     },
     /// Go on with a run from its last complete checkpoint; the outputs are those an
     /// uninterrupted run would have written.
@@ -205,7 +228,12 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
             let source = scenario::read(&scenario)?;
             let points = scenario::plan(&scenario, &source)?;
             let checkpointed = scenario::syntax(&scenario, &source)?.checkpoint.is_some();
-            let estimate = run::fits(&points, (&scenario, &source), None, checkpointed)?;
+            let estimate = run::fits(
+                &points,
+                (&scenario, &source),
+                (Shard::WHOLE, None),
+                checkpointed,
+            )?;
             if let Some(first) = points.first() {
                 show(&describe(&first.setup));
             }
@@ -249,6 +277,7 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
             checkpoint_every,
             checkpoint_keep,
             checkpoint_format,
+            shard,
             force,
             replay,
         } => {
@@ -281,9 +310,20 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
                     scenario.display()
                 )));
             }
+            let shard = match shard {
+                Some(shard) => (shard.fitting(&run::setups(&points)))
+                    .map_err(|e| Error::Usage(e.to_string()))?,
+                None => Shard::WHOLE,
+            };
+            if !shard.is_whole() && scenario.to_str().is_none() {
+                return Err(Error::Usage(format!(
+                    "{}: a shard's scenario path must be UTF-8",
+                    scenario.display()
+                )));
+            }
             // Absolute, so that a resume from another folder finds the scenario's body.
             let absolute = std::path::absolute(&scenario).unwrap_or_else(|_| scenario.clone());
-            let checkpoints = every.map(|every| RunSpec {
+            let spec = (every.is_some() || !shard.is_whole()).then(|| RunSpec {
                 scenario: absolute,
                 source: source.clone(),
                 seed,
@@ -295,16 +335,22 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
                     .unwrap_or_default(),
                 format: (checkpoint_format.or(policy.map(|p| p.format))).unwrap_or_default(),
                 origin: None,
+                shard,
             });
             let replay = replay.choose(&points)?;
-            run::fits(&points, (&scenario, &source), threads, every.is_some())?;
+            run::fits(
+                &points,
+                (&scenario, &source),
+                (shard, threads),
+                every.is_some(),
+            )?;
             run::claim_folder(&dir, force)?;
             run::execute(run::Job {
                 scenario,
                 points,
                 dir,
                 threads,
-                checkpoints,
+                spec,
                 from: None,
                 replay,
             })
@@ -323,7 +369,12 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
                 Some(_) => None,
                 None => ReplayFlags::default().choose(&points)?,
             };
-            run::fits(&points, (&spec.scenario, &spec.source), threads, true)?;
+            run::fits(
+                &points,
+                (&spec.scenario, &spec.source),
+                (spec.shard, threads),
+                true,
+            )?;
             eprintln!(
                 "resuming {} from step {} ({})",
                 spec.scenario.display(),
@@ -335,11 +386,17 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
                 points,
                 dir,
                 threads,
-                checkpoints: Some(spec),
+                spec: Some(spec),
                 from: Some(from),
                 replay,
             })
         }
+        Task::Merge {
+            dirs,
+            out,
+            threads,
+            force,
+        } => merge::merge(&dirs, &out, threads_of(threads)?, force),
         Task::Fork {
             dir,
             at,

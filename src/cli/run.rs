@@ -1,14 +1,15 @@
 //! Making a run, from the start or from a checkpoint: the experiment, its log, its
 //! checkpoints and its outputs.
 
-use super::describe::{robot_iterations, size};
+use super::describe::size;
 use super::show;
 use crate::checkpoint::{
     self, Checkpoint, CheckpointError, FORMAT_VERSION, Header, RunSpec, Writer,
 };
 use crate::error::{Diagnostics, Error, Located};
 use crate::experiment::{
-    self, ExperimentState, Progress as Stage, StateView, StretchError, Stretches, memory,
+    self, ExperimentState, JobView, Progress as Stage, ProgressView, Shard, StateView,
+    StretchError, Stretches, WorldResults, memory,
 };
 use crate::physics::Physics;
 use crate::report::{
@@ -32,8 +33,8 @@ pub(super) struct Job {
     pub dir: PathBuf,
     /// `--threads`.
     pub threads: Option<usize>,
-    /// What is asked of the run, where it writes checkpoints.
-    pub checkpoints: Option<RunSpec>,
+    /// What is asked of the run, where it writes checkpoints or is a shard.
+    pub spec: Option<RunSpec>,
     /// The checkpoint it goes on from, if any.
     pub from: Option<Checkpoint>,
     /// The repetition `replay.html` replays, if any; a resumed run replays what its
@@ -85,20 +86,20 @@ pub(super) fn points_of(spec: &RunSpec, path: &Path, hash: u64) -> Result<Vec<Po
     Ok(points)
 }
 
-fn setups(points: &[Point]) -> Vec<Arc<Setup>> {
+pub(super) fn setups(points: &[Point]) -> Vec<Arc<Setup>> {
     points.iter().map(|p| Arc::new(p.setup.clone())).collect()
 }
 
-/// The memory a run of `points` will take on `threads` threads (`all_at_once` with
+/// The memory `shard` of a run of `points` will take on `threads` threads (`all_at_once` with
 /// checkpoints), refused with a located error where it is more than the machine has left.
 pub(super) fn fits(
     points: &[Point],
     (path, source): (&Path, &str),
-    threads: Option<usize>,
+    (shard, threads): (Shard, Option<usize>),
     all_at_once: bool,
 ) -> Result<memory::Estimate, Error> {
     let workers = threads.unwrap_or_else(rayon::current_num_threads) as u64;
-    let estimate = memory::estimate(&setups(points), workers, all_at_once);
+    let estimate = memory::estimate(&setups(points), shard, workers, all_at_once);
     match memory::available() {
         Some(available) if estimate.bytes > available => {
             use crate::scenario::locate::{PathStep::Field, line_col, locate};
@@ -177,17 +178,19 @@ fn done_in(from: &ExperimentState) -> (u64, u64) {
         })
 }
 
-/// Runs `job` and writes its outputs.
+/// Runs `job` and writes its outputs; a shard writes the checkpoint of its end instead, for
+/// `motorlex merge` to join.
 pub(super) fn execute(job: Job) -> Result<(), Error> {
     let Job {
         scenario,
         points,
         dir,
         threads,
-        checkpoints,
+        spec,
         from,
         replay,
     } = job;
+    let shard = spec.as_ref().map_or(Shard::WHOLE, |s| s.shard);
     // A resumed run's log is checked before anything in its folder changes.
     let log = match &from {
         None => {
@@ -216,20 +219,23 @@ pub(super) fn execute(job: Job) -> Result<(), Error> {
                 motorlex: env!("CARGO_PKG_VERSION").to_owned(),
                 scenario: scenario.display().to_string(),
                 scenario_hash: format!("{:016x}", checkpoint::scenario_hash(&setups)),
-                command: std::env::args_os()
-                    .map(|a| a.to_string_lossy().into_owned())
-                    .collect(),
+                command: command_line(),
                 replay,
             };
             write_provenance(&dir, &made)?;
             made
         }
     };
-    let total = (setups.iter().map(|s| robot_iterations(s))).fold(0, u64::saturating_add);
-    let repetitions: u64 = setups
-        .iter()
-        .map(|s| s.conditions.len() as u64 * u64::from(s.reps))
-        .sum();
+    let played = shard.reps_of_every_point(&setups);
+    let total = (played.iter())
+        .map(|(p, _, reps)| {
+            let setup = &setups[*p];
+            [setup.iterations, setup.population.robots]
+                .into_iter()
+                .fold(reps.len() as u64, |n, m| n.saturating_mul(u64::from(m)))
+        })
+        .fold(0, u64::saturating_add);
+    let repetitions: u64 = played.iter().map(|(_, _, reps)| reps.len() as u64).sum();
     let (done_before, reps_before) = from.as_ref().map_or((0, 0), |f| done_in(&f.state));
     // Shown on a terminal once the run has lasted a second, whatever its size: a single
     // robot's verb model takes longer to train than 10^6 robot-iterations take to run, so
@@ -255,32 +261,38 @@ pub(super) fn execute(job: Job) -> Result<(), Error> {
         progress.repetitions(batch, done + batch, repetitions);
     };
     let tick = |n| progress.robot_iterations(n);
-    let results = match &checkpoints {
-        None => experiment::run_points(&setups, threads.unwrap_or(0), &tick, &finished)
+    let scenario_hash = checkpoint::scenario_hash(&setups);
+    let header = |spec: &RunSpec, step| -> Result<Header, Error> {
+        let (log_bytes, log_crc) = log.sync()?;
+        Ok(Header {
+            format: FORMAT_VERSION,
+            motorlex: env!("CARGO_PKG_VERSION").to_owned(),
+            scenario_hash,
+            run: spec.clone(),
+            step,
+            log_bytes,
+            log_crc,
+        })
+    };
+    let in_stretches = spec
+        .as_ref()
+        .filter(|s| s.every.is_some() || from.is_some());
+    let results = match in_stretches {
+        None => experiment::run_points(&setups, shard, threads.unwrap_or(0), &tick, &finished)
             .map_err(no_threads)?,
         Some(spec) => {
             let mut writer = Writer::new(dir.join("checkpoint"), spec.format, spec.keep);
-            let scenario_hash = checkpoint::scenario_hash(&setups);
             let mut save = |state: &StateView| -> Result<(), Error> {
-                let (log_bytes, log_crc) = log.sync()?;
-                let header = Header {
-                    format: FORMAT_VERSION,
-                    motorlex: env!("CARGO_PKG_VERSION").to_owned(),
-                    scenario_hash,
-                    run: spec.clone(),
-                    step: state.step,
-                    log_bytes,
-                    log_crc,
-                };
-                Ok(writer.write(&header, state)?)
+                Ok(writer.write(&header(spec, state.step)?, state)?)
             };
             let stretches = Stretches {
-                every: spec.every,
+                every: spec.every.unwrap_or(u64::MAX),
                 save: &mut save,
             };
             let state = from.as_ref().map(|f| &f.state);
             let results = experiment::run_in_stretches(
                 &setups,
+                shard,
                 threads.unwrap_or(0),
                 state,
                 stretches,
@@ -301,7 +313,103 @@ pub(super) fn execute(job: Job) -> Result<(), Error> {
     };
     let elapsed = started.elapsed();
     progress.finish();
+    if let (Some(spec), None) = (spec.as_ref().filter(|_| !shard.is_whole()), in_stretches) {
+        let view = ended(&played, &results);
+        let mut writer = Writer::new(dir.join("checkpoint"), spec.format, spec.keep);
+        writer.write(&header(spec, view.step)?, &view)?;
+        writer.finish()?;
+    }
     log.finish()?;
+    if !shard.is_whole() {
+        show(&shard_line(shard, &points, &played, &dir));
+        show(&timing_line(
+            total - done_before,
+            elapsed,
+            &dir.join("checkpoint"),
+        ));
+        return Ok(());
+    }
+    let origin = spec.and_then(|spec| spec.origin);
+    write_run(&dir, &points, &results, &provenance, origin, threads)?;
+    show(&format!(
+        "\n{}",
+        timing_line(total - done_before, elapsed, &dir)
+    ));
+    Ok(())
+}
+
+/// The command line, program name first.
+pub(super) fn command_line() -> Vec<String> {
+    std::env::args_os()
+        .map(|a| a.to_string_lossy().into_owned())
+        .collect()
+}
+
+/// The state of a shard whose worlds have all ended: one world per point and condition it
+/// played, `results` being the run's results.
+fn ended<'a>(
+    played: &[(usize, usize, std::ops::Range<u32>)],
+    results: &'a [Vec<WorldResults>],
+) -> StateView<'a> {
+    let step = (results.iter().flatten())
+        .flat_map(|r| r.caregivers.iter().map(|c| u64::from(c.steps)))
+        .max()
+        .unwrap_or(0);
+    let jobs = (played.iter())
+        .map(|(point, condition, reps)| JobView {
+            point: *point,
+            condition: *condition,
+            reps: reps.clone(),
+            progress: ProgressView::Done(&results[*point][*condition]),
+        })
+        .collect();
+    StateView { step, jobs }
+}
+
+/// What a shard run says when it ends: which repetitions it played and how to join it.
+fn shard_line(
+    shard: Shard,
+    points: &[Point],
+    played: &[(usize, usize, std::ops::Range<u32>)],
+    dir: &Path,
+) -> String {
+    let setup = points.first().map(|p| &p.setup);
+    let name = setup.map_or("", |s| s.name.as_str());
+    let mut out = format!("{name}: shard {shard} played\n");
+    for (point, condition, reps) in played {
+        let setup = &points[*point].setup;
+        let values: Vec<String> = (points[*point].parameters.iter())
+            .map(|(f, v)| format!("{f} = {v}"))
+            .collect();
+        let at = if values.is_empty() {
+            String::new()
+        } else {
+            format!(" ({})", values.join(", "))
+        };
+        let reps = match reps.len() {
+            1 => format!("repetition {}", reps.start),
+            _ => format!("repetitions {} to {}", reps.start, reps.end - 1),
+        };
+        out += &format!("  {}{at}: {reps}\n", setup.conditions[*condition].name);
+    }
+    out += &format!(
+        "join the {} shards into the run's outputs with: motorlex merge {} ... --out DIR\n",
+        shard.count(),
+        dir.display()
+    );
+    out
+}
+
+/// Writes the outputs of a run of `points` that ended with `results` into `dir`, and shows
+/// its human summary.
+pub(super) fn write_run(
+    dir: &Path,
+    points: &[Point],
+    results: &[Vec<WorldResults>],
+    provenance: &Provenance,
+    origin: Option<checkpoint::Origin>,
+    threads: Option<usize>,
+) -> Result<(), Error> {
     let described: Vec<(&[(String, AxisValue)], &Setup)> = points
         .iter()
         .map(|p| (p.parameters.as_slice(), &p.setup))
@@ -310,28 +418,25 @@ pub(super) fn execute(job: Job) -> Result<(), Error> {
     let mut report = rayon::ThreadPoolBuilder::new()
         .num_threads(threads.unwrap_or(0))
         .build()
-        .map_err(no_threads)?
-        .install(|| summarize_points(&described, &results));
-    report.summary.forked_from =
-        checkpoints
-            .and_then(|spec| spec.origin)
-            .map(|origin| ForkedFrom {
-                run: origin.run.display().to_string(),
-                step: origin.step,
-                changes: origin.changes,
-            });
-    if let (Some(rep), Some(setup)) = (provenance.replay, setups.first()) {
+        .map_err(|source| Error::ThreadPool {
+            requested: threads,
+            source,
+        })?
+        .install(|| summarize_points(&described, results));
+    report.summary.forked_from = origin.map(|origin| ForkedFrom {
+        run: origin.run.display().to_string(),
+        step: origin.step,
+        changes: origin.changes,
+    });
+    if let (Some(rep), Some(point)) = (provenance.replay, points.first()) {
+        let setup = Arc::new(point.setup.clone());
         let tapes: Vec<_> = (0..setup.conditions.len())
-            .map(|c| crate::replay::record(setup, c, rep))
+            .map(|c| crate::replay::record(&setup, c, rep))
             .collect();
-        let html = crate::replay::page(setup, &tapes, Some(&provenance));
-        write_atomically(&dir, "replay.html", &html)?;
+        let html = crate::replay::page(&setup, &tapes, Some(provenance));
+        write_atomically(dir, "replay.html", &html)?;
     }
-    write_outputs(&dir, &report, &provenance)?;
+    write_outputs(dir, &report, provenance)?;
     show(&human_summary(&report.summary));
-    show(&format!(
-        "\n{}",
-        timing_line(total - done_before, elapsed, &dir)
-    ));
     Ok(())
 }

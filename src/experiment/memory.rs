@@ -103,10 +103,15 @@ fn bytes<T: serde::Serialize>(value: &T) -> u64 {
     (size_of::<T>() + encoded) as u64
 }
 
-/// The memory a run of `setups` (one per point) will take on `workers` threads; `all_at_once`
+/// The memory `shard` of a run of `setups` (one per point) will take on `workers` threads; `all_at_once`
 /// where every world is held side by side (a run with checkpoints, which also keeps the
 /// encoded state of the last checkpoint, about as large, from one checkpoint to the next).
-pub fn estimate(setups: &[Arc<Setup>], workers: u64, all_at_once: bool) -> Estimate {
+pub fn estimate(
+    setups: &[Arc<Setup>],
+    shard: super::Shard,
+    workers: u64,
+    all_at_once: bool,
+) -> Estimate {
     let (mut largest, mut results) = (0u64, 0u64);
     for setup in setups {
         let (robot, result) = per_robot(setup);
@@ -116,7 +121,7 @@ pub fn estimate(setups: &[Arc<Setup>], workers: u64, all_at_once: bool) -> Estim
         results = results.saturating_add(robots.saturating_mul(reps).saturating_mul(result));
     }
     // The worlds as a run deals them out.
-    let mut per_world: Vec<u64> = super::jobs(setups, workers as u32)
+    let mut per_world: Vec<u64> = super::jobs(setups, shard, workers as u32)
         .into_iter()
         .map(|(point, _, reps)| {
             u64::from(setups[point].population.robots).saturating_mul(reps.len() as u64)

@@ -23,10 +23,12 @@ use std::sync::Arc;
 mod batch;
 mod lineage;
 pub mod memory;
+mod shard;
 mod stretches;
 
 pub use batch::{Batch, PARALLEL_ROBOTS};
 pub use lineage::{Lineage, RepLineage};
+pub use shard::{JoinError, Shard, ShardError, cover, join};
 pub use stretches::{
     ExperimentState, JobState, JobView, Progress, ProgressView, StateView, StretchError, Stretches,
     run_in_stretches,
@@ -292,7 +294,7 @@ pub fn run(
             ..(**setup).clone()
         })
     };
-    let mut points = run_points(&[setup], threads, tick, &|_| ())?;
+    let mut points = run_points(&[setup], Shard::WHOLE, threads, tick, &|_| ())?;
     Ok(points.pop().unwrap_or_default())
 }
 
@@ -309,18 +311,19 @@ pub struct Finished<'a> {
     pub batch: &'a WorldResults,
 }
 
-/// Runs every condition of every point (`setup.reps` repetitions each) on `threads` threads
-/// (0: all cores), all worlds of all points side by side; `finished` hears of each world as
-/// it ends, in no particular order. Results per point, then per condition, in (rep, index)
-/// order, whatever the thread count.
+/// Runs every condition of every point (`setup.reps` repetitions each, or `shard`'s share of
+/// them) on `threads` threads (0: all cores), all worlds of all points side by side;
+/// `finished` hears of each world as it ends, in no particular order. Results per point, then
+/// per condition, in (rep, index) order, whatever the thread count.
 pub fn run_points(
     setups: &[Arc<Setup>],
+    shard: Shard,
     threads: usize,
     tick: &(dyn Fn(u64) + Sync),
     finished: &(dyn Fn(Finished) + Sync),
 ) -> Result<Vec<Vec<WorldResults>>, rayon::ThreadPoolBuildError> {
     let pool = pool(threads)?;
-    let jobs = jobs(setups, pool.current_num_threads() as u32);
+    let jobs = jobs(setups, shard, pool.current_num_threads() as u32);
     let batches: Vec<(usize, usize, WorldResults)> = pool.install(|| {
         jobs.into_par_iter()
             .flat_map_iter(|(point, condition, reps)| {
@@ -353,22 +356,21 @@ fn pool(threads: usize) -> Result<rayon::ThreadPool, rayon::ThreadPoolBuildError
     rayon::ThreadPoolBuilder::new().num_threads(threads).build()
 }
 
-/// The worlds of a run on `workers` threads: (point, condition, repetitions) each, every
-/// condition's repetitions cut into batches so that every worker has about two worlds. The
-/// later generations of a scenario run in the job of their generation 0.
-fn jobs(setups: &[Arc<Setup>], workers: u32) -> Vec<(usize, usize, std::ops::Range<u32>)> {
-    setups
-        .iter()
-        .enumerate()
-        .filter(|(_, setup)| setup.generation.is_none_or(|g| g.index == 0))
-        .flat_map(|(p, setup)| {
-            let reps = setup.reps;
-            let batch = reps.div_ceil(workers * 2).clamp(1, MAX_BATCH);
-            (0..setup.conditions.len()).flat_map(move |c| {
-                (0..reps)
-                    .step_by(batch as usize)
-                    .map(move |start| (p, c, start..(start + batch).min(reps)))
-            })
+/// The worlds of `shard` of a run on `workers` threads: (point, condition, repetitions)
+/// each, every condition's repetitions cut into batches so that every worker has about two
+/// worlds. The later generations of a scenario run in the job of their generation 0.
+fn jobs(
+    setups: &[Arc<Setup>],
+    shard: Shard,
+    workers: u32,
+) -> Vec<(usize, usize, std::ops::Range<u32>)> {
+    (shard.reps(setups).into_iter())
+        .flat_map(|(p, c, reps)| {
+            let batch = (reps.len() as u32)
+                .div_ceil(workers * 2)
+                .clamp(1, MAX_BATCH);
+            let end = reps.end;
+            (reps.step_by(batch as usize)).map(move |start| (p, c, start..(start + batch).min(end)))
         })
         .collect()
 }

@@ -5,7 +5,7 @@
 //! stretch begins; a world that has ended keeps its results. Worlds run the same steps as in
 //! [`super::run_points`], so the results are the same bytes.
 
-use super::{Batch, Finished, WorldResults, gather, jobs, pool};
+use super::{Batch, Finished, Shard, WorldResults, gather, jobs, pool};
 use crate::scenario::Setup;
 use crate::world::{RestoreError, WorldState, WorldView};
 use rayon::prelude::*;
@@ -137,12 +137,13 @@ pub struct Stretches<'a, E> {
     pub save: &'a mut dyn FnMut(&StateView) -> Result<(), E>,
 }
 
-/// Runs every condition of every point as [`super::run_points`] does, in stretches of
+/// Runs `shard`'s share of every condition of every point as [`super::run_points`] does, in stretches of
 /// `stretches.every` steps, from the start or from `from`, handing the state after each to
 /// `stretches.save`; `finished` hears of each world as it ends, in the order the worlds are
 /// dealt out (worlds that had ended in `from` are not heard of again).
 pub fn run_in_stretches<E: std::error::Error + 'static>(
     setups: &[Arc<Setup>],
+    shard: Shard,
     threads: usize,
     from: Option<&ExperimentState>,
     stretches: Stretches<E>,
@@ -155,7 +156,7 @@ pub fn run_in_stretches<E: std::error::Error + 'static>(
     let mut step;
     match from {
         None => {
-            plan = jobs(setups, pool.current_num_threads() as u32);
+            plan = jobs(setups, shard, pool.current_num_threads() as u32);
             worlds = pool.install(|| {
                 (plan.par_iter())
                     .map(|(p, c, reps)| {

@@ -1,6 +1,7 @@
 //! Helpers the command-line tests share (each test binary uses a part of them).
 #![allow(dead_code)]
 
+use std::collections::BTreeMap;
 use std::path::Path;
 use std::process::{Command, Output};
 
@@ -59,4 +60,58 @@ pub fn edited(file: &str, edits: &[(&str, &str)]) -> String {
         src = src.replace(from, to);
     }
     src
+}
+
+/// The output files of a run folder (not its checkpoints), by name; without the command line
+/// in `provenance.json` and `report.html`, which names the folder and the flags.
+pub fn outputs(dir: &Path) -> BTreeMap<String, Vec<u8>> {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap())
+        .filter(|e| e.file_type().unwrap().is_file())
+        .map(|e| {
+            let name = e.file_name().into_string().unwrap();
+            let mut bytes = std::fs::read(e.path()).unwrap();
+            if name == "provenance.json" {
+                let mut p: serde_json::Value = serde_json::from_slice(&bytes).unwrap();
+                assert!(p["command"].is_array(), "{p}");
+                p["command"] = serde_json::Value::Null;
+                bytes = p.to_string().into_bytes();
+            } else if name == "report.html" {
+                let page = text(&bytes);
+                let command = page
+                    .find("<td>command line</td>")
+                    .expect("the command line");
+                bytes = page.as_bytes()[..command].to_vec();
+            } else if name == "replay.html" {
+                let page = text(&bytes);
+                let json = replay_json(&page);
+                let mut data: serde_json::Value =
+                    serde_json::from_str(&page[json.clone()]).unwrap();
+                assert!(data["provenance"]["command"].is_array());
+                data["provenance"]["command"] = serde_json::Value::Null;
+                bytes = format!("{}{data}{}", &page[..json.start], &page[json.end..]).into_bytes();
+            }
+            (name, bytes)
+        })
+        .collect()
+}
+
+/// Asserts that two run folders hold the same output files, byte for byte but for the
+/// command line (see [`outputs`]).
+pub fn assert_same_outputs(expected: &Path, got: &Path) {
+    let (a, b) = (outputs(expected), outputs(got));
+    assert_eq!(
+        a.keys().collect::<Vec<_>>(),
+        b.keys().collect::<Vec<_>>(),
+        "the same files"
+    );
+    for (name, bytes) in &a {
+        assert!(
+            *bytes == b[name],
+            "{name} differs between {} and {}",
+            expected.display(),
+            got.display()
+        );
+    }
 }

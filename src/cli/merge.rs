@@ -1,0 +1,230 @@
+//! `motorlex merge`: the shards of a run, each the end checkpoint of `run --shard I/N`,
+//! joined into the outputs the whole run would have written.
+
+use super::run::{self, command_line, write_run};
+use crate::checkpoint::{self, Checkpoint};
+use crate::error::Error;
+use crate::experiment::{self, Progress, Shard, WorldResults};
+use crate::report::{Provenance, RunLog, prepare_output, read_provenance, write_provenance};
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// Why shards cannot be merged (exit code 2).
+#[derive(Debug, Error)]
+pub enum MergeError {
+    /// The folder holds a whole run, not a shard of one.
+    #[error("{}: a whole run, not a shard (run with --shard I/N)", dir.display())]
+    NotAShard {
+        /// The folder.
+        dir: PathBuf,
+    },
+    /// The shard has not ended.
+    #[error(
+        "{}: shard {shard} has not ended (its last checkpoint is at step {step}); go on with: motorlex resume {}",
+        dir.display(),
+        dir.display()
+    )]
+    Unfinished {
+        /// The folder.
+        dir: PathBuf,
+        /// Its shard.
+        shard: Shard,
+        /// The step of its last checkpoint.
+        step: u64,
+    },
+    /// Two shards are of different runs.
+    #[error("{}: {what} than {}, so they are not shards of one run", dir.display(), first.display())]
+    OtherRun {
+        /// The folder that differs.
+        dir: PathBuf,
+        /// The first folder given.
+        first: PathBuf,
+        /// How they differ.
+        what: String,
+    },
+    /// A shard is given twice.
+    #[error("shard {shard} is given twice: {} and {}", a.display(), b.display())]
+    Twice {
+        /// The shard.
+        shard: Shard,
+        /// One folder.
+        a: PathBuf,
+        /// The other.
+        b: PathBuf,
+    },
+    /// Shards are missing.
+    #[error("{} missing", list(*count, missing))]
+    Missing {
+        /// Shards in the run.
+        count: u32,
+        /// The indexes of those not given.
+        missing: Vec<u32>,
+    },
+    /// The shards' repetitions do not make the whole run.
+    #[error("the shards do not make the whole run: {0}")]
+    Join(#[from] experiment::JoinError),
+}
+
+/// "shard 3/4 is" or "shards 2/4, 3/4 are", the first ten shown.
+fn list(count: u32, indexes: &[u32]) -> String {
+    let shown: Vec<String> = (indexes.iter().take(10))
+        .map(|i| format!("{i}/{count}"))
+        .collect();
+    let more = if indexes.len() > 10 { ", ..." } else { "" };
+    match indexes.len() {
+        1 => format!("shard {} is", shown.join("")),
+        _ => format!("shards {}{more} are", shown.join(", ")),
+    }
+}
+
+/// A shard's folder and its end checkpoint.
+struct Found {
+    dir: PathBuf,
+    path: PathBuf,
+    checkpoint: Checkpoint,
+}
+
+/// Reads the end checkpoint of the shard in `dir`.
+fn read_shard(dir: &Path) -> Result<Found, Error> {
+    let (path, checkpoint, skipped) = checkpoint::latest(&dir.join("checkpoint"))?;
+    for line in skipped {
+        eprintln!("passed over {line}");
+    }
+    let shard = checkpoint.header.run.shard;
+    if shard.is_whole() {
+        return Err(MergeError::NotAShard {
+            dir: dir.to_owned(),
+        }
+        .into());
+    }
+    let running =
+        (checkpoint.state.jobs.iter()).any(|j| matches!(j.progress, Progress::Running(_)));
+    if running {
+        return Err(MergeError::Unfinished {
+            dir: dir.to_owned(),
+            shard,
+            step: checkpoint.header.step,
+        }
+        .into());
+    }
+    Ok(Found {
+        dir: dir.to_owned(),
+        path,
+        checkpoint,
+    })
+}
+
+/// Refuses shards that are not every shard of one run, each once.
+fn check(shards: &[Found]) -> Result<(), MergeError> {
+    let first = &shards[0];
+    let head = &first.checkpoint.header;
+    let count = head.run.shard.count();
+    let mut seen: Vec<Option<&Path>> = vec![None; count as usize];
+    for found in shards {
+        let other = &found.checkpoint.header;
+        let differs = |what: String| MergeError::OtherRun {
+            dir: found.dir.clone(),
+            first: first.dir.clone(),
+            what,
+        };
+        if other.motorlex != head.motorlex {
+            return Err(differs(format!(
+                "written by motorlex {}, not {}",
+                other.motorlex, head.motorlex
+            )));
+        }
+        if other.run.shard.count() != count {
+            return Err(differs(format!(
+                "shard {} of another count of shards",
+                other.run.shard
+            )));
+        }
+        if other.scenario_hash != head.scenario_hash {
+            return Err(differs(
+                "another scenario, seed, number of repetitions or physics".into(),
+            ));
+        }
+        let index = other.run.shard.index();
+        let slot = &mut seen[index as usize - 1];
+        if let Some(earlier) = slot {
+            return Err(MergeError::Twice {
+                shard: other.run.shard,
+                a: earlier.to_owned(),
+                b: found.dir.clone(),
+            });
+        }
+        *slot = Some(&found.dir);
+    }
+    let missing: Vec<u32> = (1..=count)
+        .filter(|i| seen[*i as usize - 1].is_none())
+        .collect();
+    if !missing.is_empty() {
+        return Err(MergeError::Missing { count, missing });
+    }
+    Ok(())
+}
+
+/// Joins the shards in `dirs` into the outputs of their whole run in `out` (refused where it
+/// holds an earlier run, unless `force`), summarized on `threads` threads.
+pub(super) fn merge(
+    dirs: &[PathBuf],
+    out: &Path,
+    threads: Option<usize>,
+    force: bool,
+) -> Result<(), Error> {
+    let shards = dirs
+        .iter()
+        .map(|dir| read_shard(dir))
+        .collect::<Result<Vec<_>, _>>()?;
+    check(&shards)?;
+    let count = shards.len();
+    let (dir, path) = (shards[0].dir.clone(), shards[0].path.clone());
+    let header = shards[0].checkpoint.header.clone();
+    let spec = &header.run;
+    let points = run::points_of(spec, &path, header.scenario_hash)?;
+    let setups = run::setups(&points);
+    let mut worlds: Vec<(usize, usize, Range<u32>, WorldResults)> = Vec::new();
+    for found in shards {
+        for job in found.checkpoint.state.jobs {
+            if let Progress::Done(results) = job.progress {
+                worlds.push((job.point, job.condition, job.reps, results));
+            }
+        }
+    }
+    worlds.sort_by_key(|(p, c, reps, _)| (*p, *c, reps.start));
+    let plan: Vec<_> = (worlds.iter())
+        .map(|(p, c, reps, _)| (*p, *c, reps.clone()))
+        .collect();
+    experiment::cover(&setups, &plan).map_err(MergeError::from)?;
+    run::claim_folder(out, force)?;
+    prepare_output(out)?;
+    let log = RunLog::create(out)?;
+    for (point, condition, _, batch) in &worlds {
+        log.record(&points[*point], *condition, batch);
+    }
+    log.finish()?;
+    let results = experiment::join(&setups, worlds).map_err(MergeError::from)?;
+    let provenance = Provenance {
+        command: command_line(),
+        ..match read_provenance(&dir)? {
+            Some(kept) => kept,
+            None => Provenance {
+                motorlex: env!("CARGO_PKG_VERSION").to_owned(),
+                scenario: spec.scenario.display().to_string(),
+                scenario_hash: format!("{:016x}", header.scenario_hash),
+                command: Vec::new(),
+                replay: None,
+            },
+        }
+    };
+    write_provenance(out, &provenance)?;
+    let origin = spec.origin.clone();
+    write_run(out, &points, &results, &provenance, origin, threads)?;
+    super::show(&format!(
+        "\nmerged {} shards; results in {}\n",
+        count,
+        out.display()
+    ));
+    Ok(())
+}

@@ -1,0 +1,249 @@
+//! A run in shards (`run --shard I/N`) merged (`motorlex merge`) into the whole run's outputs,
+//! and the shards and merges that are refused.
+
+mod common;
+
+use common::{motorlex, outputs, run_into, text};
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+
+fn s(path: &Path) -> &str {
+    path.to_str().unwrap()
+}
+
+/// Runs shard `i` of `n` of `scenario` with `flags` into `dir/shard-i`.
+fn shard(scenario: &str, flags: &[&str], (i, n): (u32, u32), dir: &Path) -> PathBuf {
+    let out = dir.join(format!("shard-{i}"));
+    let share = format!("{i}/{n}");
+    let mut args = vec!["--shard", &share];
+    args.extend_from_slice(flags);
+    run_into(scenario, &args, &out);
+    out
+}
+
+/// Merges `shards` into `out`: its output.
+fn merge(shards: &[&Path], out: &Path) -> std::process::Output {
+    let mut args = vec!["merge"];
+    args.extend(shards.iter().map(|d| s(d)));
+    args.extend(["--out", s(out)]);
+    motorlex(&args)
+}
+
+/// Every robot's line in `runs.jsonl`, with its point and condition, sorted: a run's log
+/// groups robots by world, and worlds are dealt by thread count and shard.
+fn robots_logged(dir: &Path) -> Vec<String> {
+    let log = std::fs::read_to_string(dir.join("runs.jsonl")).unwrap();
+    let mut robots: Vec<String> = log
+        .lines()
+        .flat_map(|line| {
+            let world: Value = serde_json::from_str(line).unwrap();
+            let at = format!("{} {}", world["parameters"], world["condition"]);
+            let robots = world["robots"].as_array().unwrap().clone();
+            robots.into_iter().map(move |r| format!("{at} {r}"))
+        })
+        .collect();
+    robots.sort();
+    robots
+}
+
+/// The whole run's outputs but for `runs.jsonl`, and its robots' log lines.
+fn assert_merged_is_whole(whole: &Path, merged: &Path) {
+    let (mut a, mut b) = (outputs(whole), outputs(merged));
+    assert!(b.contains_key("summary.json"), "{:?}", b.keys());
+    a.remove("runs.jsonl");
+    b.remove("runs.jsonl");
+    assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>());
+    for (name, bytes) in &a {
+        assert!(*bytes == b[name], "{name} differs");
+    }
+    assert_eq!(robots_logged(whole), robots_logged(merged));
+}
+
+#[test]
+fn three_shards_of_a_sweep_merge_into_the_whole_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = "scenarios/population_memory.ron";
+    let flags = ["--reps", "2", "--threads", "1"];
+    let whole = dir.path().join("whole");
+    run_into(scenario, &["--reps", "2", "--threads", "2"], &whole);
+    let shards: Vec<PathBuf> = (1..=3)
+        .map(|i| shard(scenario, &flags, (i, 3), dir.path()))
+        .collect();
+    for shard in &shards {
+        assert!(!shard.join("summary.json").exists(), "a shard is not a run");
+        assert!(shard.join("runs.jsonl").exists());
+    }
+    let merged = dir.path().join("merged");
+    let out = merge(&[&shards[2], &shards[0], &shards[1]], &merged);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert!(text(&out.stdout).contains("merged 3 shards"));
+    assert_merged_is_whole(&whole, &merged);
+    let provenance: Value =
+        serde_json::from_slice(&std::fs::read(merged.join("provenance.json")).unwrap()).unwrap();
+    assert_eq!(provenance["command"][1], "merge", "{provenance}");
+}
+
+#[test]
+fn the_shards_of_a_run_with_generations_carry_every_generation() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = "scenarios/generations_own_words.ron";
+    let whole = dir.path().join("whole");
+    run_into(scenario, &["--reps", "2"], &whole);
+    let shards: Vec<PathBuf> = (1..=2)
+        .map(|i| shard(scenario, &["--reps", "2"], (i, 2), dir.path()))
+        .collect();
+    let merged = dir.path().join("merged");
+    let out = merge(&[&shards[0], &shards[1]], &merged);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert_merged_is_whole(&whole, &merged);
+}
+
+#[test]
+fn a_shard_stopped_after_a_checkpoint_resumes_and_merges() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = "scenarios/paper_motor.ron";
+    let flags = ["--reps", "4"];
+    let whole = dir.path().join("whole");
+    run_into(scenario, &flags, &whole);
+    let first = shard(scenario, &flags, (1, 2), dir.path());
+    let second = dir.path().join("second");
+    run_into(
+        scenario,
+        &[
+            "--reps",
+            "4",
+            "--shard",
+            "2/2",
+            "--checkpoint-every",
+            "100",
+            "--checkpoint-keep",
+            "all",
+        ],
+        &second,
+    );
+    // Stopped after its checkpoint at step 100: the later checkpoints are gone.
+    for step in [200, 300] {
+        let path = second.join(format!("checkpoint/step-{step:010}.bin"));
+        std::fs::remove_file(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    }
+    let merged = dir.path().join("merged");
+    let early = merge(&[&first, &second], &merged);
+    assert_eq!(early.status.code(), Some(2));
+    assert!(
+        text(&early.stderr).contains("shard 2/2 has not ended (its last checkpoint is at step 100); go on with: motorlex resume"),
+        "{}",
+        text(&early.stderr)
+    );
+    assert!(!merged.join("summary.json").exists());
+    let resumed = motorlex(&["resume", s(&second)]);
+    assert_eq!(resumed.status.code(), Some(0), "{}", text(&resumed.stderr));
+    assert!(text(&resumed.stdout).contains("shard 2/2 played"));
+    let out = merge(&[&first, &second], &merged);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert_merged_is_whole(&whole, &merged);
+}
+
+#[test]
+fn shard_values_out_of_range_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    for (value, says) in [
+        ("0/3", "I runs from 1 to N"),
+        ("4/3", "I runs from 1 to N"),
+        ("1/0", "I runs from 1 to N"),
+        ("2", "is not I/N"),
+        ("a/3", "is not I/N"),
+        (
+            "1/41",
+            "--shard 1/41: the run has 40 repetitions in all (points x conditions x reps), fewer than 41 shards",
+        ),
+    ] {
+        let run = motorlex(&[
+            "run",
+            "scenarios/paper_vocabulary.ron",
+            "--shard",
+            value,
+            "--out",
+            s(&out),
+        ]);
+        assert_eq!(run.status.code(), Some(2), "{value}: {}", text(&run.stderr));
+        assert!(
+            text(&run.stderr).contains(says),
+            "{value}: {}",
+            text(&run.stderr)
+        );
+        assert!(!out.exists(), "{value}: nothing is written");
+    }
+}
+
+#[test]
+fn shards_that_do_not_make_one_run_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = "scenarios/paper_control.ron";
+    let flags = ["--reps", "3"];
+    let one = shard(scenario, &flags, (1, 3), dir.path());
+    let two = shard(scenario, &flags, (2, 3), dir.path());
+    let other_seed = dir.path().join("other-seed");
+    run_into(
+        scenario,
+        &["--reps", "3", "--seed", "9", "--shard", "3/3"],
+        &other_seed,
+    );
+    let other_count = dir.path().join("other-count");
+    run_into(scenario, &["--reps", "3", "--shard", "2/2"], &other_count);
+    let whole = dir.path().join("whole");
+    run_into(
+        scenario,
+        &["--reps", "3", "--checkpoint-every", "300"],
+        &whole,
+    );
+    let plain = dir.path().join("plain");
+    run_into(scenario, &["--reps", "3"], &plain);
+    let merged = dir.path().join("merged");
+    let cases: [(&[&Path], String); 6] = [
+        (&[&one, &two], "shard 3/3 is missing".into()),
+        (
+            &[&one, &two, &two],
+            format!(
+                "shard 2/3 is given twice: {} and {}",
+                two.display(),
+                two.display()
+            ),
+        ),
+        (
+            &[&one, &two, &other_seed],
+            format!(
+                "{}: another scenario, seed, number of repetitions or physics than {}",
+                other_seed.display(),
+                one.display()
+            ),
+        ),
+        (
+            &[&one, &other_count],
+            "shard 2/2 of another count of shards".into(),
+        ),
+        (
+            &[&whole],
+            format!("{}: a whole run, not a shard", whole.display()),
+        ),
+        (
+            &[&one, &plain],
+            format!("{}", plain.join("checkpoint").display()),
+        ),
+    ];
+    for (dirs, says) in cases {
+        let out = merge(dirs, &merged);
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "{dirs:?}: {}",
+            text(&out.stderr)
+        );
+        assert!(
+            text(&out.stderr).contains(&says),
+            "{dirs:?}: {}",
+            text(&out.stderr)
+        );
+        assert!(!merged.exists(), "{dirs:?}: nothing is written");
+    }
+}
