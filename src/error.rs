@@ -75,6 +75,12 @@ pub enum Error {
     /// missing, damaged or mismatched checkpoint).
     #[error("{0}")]
     Checkpoint(#[from] crate::checkpoint::CheckpointError),
+    /// Said already, by rank 0 of an MPI run: the process only exits with code `.0`.
+    #[error("")]
+    Quiet(u8),
+    /// The ranks of an MPI run did not agree (exit code 1: one of them failed).
+    #[error("internal failure: the ranks' results do not make the whole run: {0}")]
+    Ranks(String),
     /// Shards cannot be merged into a run (exit code 2).
     #[error("{0}")]
     Merge(#[from] crate::cli::MergeError),
@@ -92,9 +98,13 @@ impl Error {
     /// The process exit code for this error: 2 for bad input, 1 for internal failures.
     pub fn exit_code(&self) -> u8 {
         match self {
+            Error::Quiet(code) => *code,
             Error::Input(_) | Error::Usage(_) | Error::OutputFolder { .. } | Error::Merge(_) => 2,
             Error::Checkpoint(e) if !e.is_internal() => 2,
-            Error::Output { .. } | Error::ThreadPool { .. } | Error::Checkpoint(_) => 1,
+            Error::Output { .. }
+            | Error::ThreadPool { .. }
+            | Error::Checkpoint(_)
+            | Error::Ranks(_) => 1,
         }
     }
 }

@@ -16,7 +16,9 @@ fn main() -> ExitCode {
     match execute(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("{e}");
+            if !matches!(e, motorlex::error::Error::Quiet(_)) {
+                eprintln!("{e}");
+            }
             ExitCode::from(e.exit_code())
         }
     }

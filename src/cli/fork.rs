@@ -202,6 +202,7 @@ pub(super) fn prepare(
         points,
         dir: out,
         threads,
+        shard: spec.shard,
         spec: Some(spec),
         from: Some(from),
         // A fork's repetitions ran their first steps under other rules: run again from the

@@ -1,6 +1,7 @@
 //! The `motorlex` command line: its commands, flags and exit codes, as the README's "The two
 //! commands" section describes them and `motorlex --help` lists them.
 
+mod cluster;
 mod describe;
 mod fork;
 mod merge;
@@ -203,8 +204,26 @@ fn threads_of(threads: Option<usize>) -> Result<Option<usize>, Error> {
     }
 }
 
-/// Runs a parsed command line; returns the process exit code's error, if any.
+/// Runs a parsed command line; returns the process exit code's error, if any. Where `run` is
+/// one of several MPI ranks, rank 0 says why the run was refused, and every rank waits for it
+/// to have said so before it exits.
 pub fn execute(cli: Cli) -> Result<(), Error> {
+    let ranks = match cli.task {
+        Task::Run { .. } => cluster::Cluster::start()?,
+        _ => None,
+    };
+    let done = dispatch(cli, ranks.as_ref());
+    let Some(ranks) = ranks else {
+        return done;
+    };
+    if let (Err(e), true) = (&done, ranks.is_root()) {
+        eprintln!("{e}");
+    }
+    ranks.barrier();
+    done.map_err(|e| Error::Quiet(e.exit_code()))
+}
+
+fn dispatch(cli: Cli, ranks: Option<&cluster::Cluster>) -> Result<(), Error> {
     match cli.task {
         Task::Robot { urdf } => {
             let bundled = urdf.to_str().and_then(bodies::bundled);
@@ -344,16 +363,21 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
                 (shard, threads),
                 every.is_some(),
             )?;
-            run::claim_folder(&dir, force)?;
-            run::execute(run::Job {
+            let job = run::Job {
                 scenario,
                 points,
                 dir,
                 threads,
+                shard,
                 spec,
                 from: None,
                 replay,
-            })
+            };
+            if let Some(ranks) = ranks {
+                return ranks.execute(job, force);
+            }
+            run::claim_folder(&job.dir, force)?;
+            run::execute(job, None)
         }
         Task::Resume { dir, threads } => {
             let threads = threads_of(threads)?;
@@ -381,15 +405,19 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
                 from.header.step,
                 path.display()
             );
-            run::execute(run::Job {
-                scenario: spec.scenario.clone(),
-                points,
-                dir,
-                threads,
-                spec: Some(spec),
-                from: Some(from),
-                replay,
-            })
+            run::execute(
+                run::Job {
+                    scenario: spec.scenario.clone(),
+                    points,
+                    dir,
+                    threads,
+                    shard: spec.shard,
+                    spec: Some(spec),
+                    from: Some(from),
+                    replay,
+                },
+                None,
+            )
         }
         Task::Merge {
             dirs,
@@ -420,7 +448,7 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
             let job = fork::prepare(&dir, at, &set, out, threads)?;
             run::claim_folder(&job.dir, force)?;
             fork::copy_log(&dir, &job)?;
-            run::execute(job)
+            run::execute(job, None)
         }
         Task::Report { dir } => {
             let path = crate::report::report_folder(&dir)?;

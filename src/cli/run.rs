@@ -8,7 +8,7 @@ use crate::checkpoint::{
 };
 use crate::error::{Diagnostics, Error, Located};
 use crate::experiment::{
-    self, ExperimentState, JobView, Progress as Stage, ProgressView, Shard, StateView,
+    self, ExperimentState, JobView, PlacedWorld, Progress as Stage, ProgressView, Shard, StateView,
     StretchError, Stretches, WorldResults, memory,
 };
 use crate::physics::Physics;
@@ -33,6 +33,8 @@ pub(super) struct Job {
     pub dir: PathBuf,
     /// `--threads`.
     pub threads: Option<usize>,
+    /// The share of the repetitions it plays.
+    pub shard: Shard,
     /// What is asked of the run, where it writes checkpoints or is a shard.
     pub spec: Option<RunSpec>,
     /// The checkpoint it goes on from, if any.
@@ -178,19 +180,25 @@ fn done_in(from: &ExperimentState) -> (u64, u64) {
         })
 }
 
-/// Runs `job` and writes its outputs; a shard writes the checkpoint of its end instead, for
-/// `motorlex merge` to join.
-pub(super) fn execute(job: Job) -> Result<(), Error> {
+/// The other processes of a run shared among MPI ranks, as rank 0 sees them.
+pub(super) trait Peers {
+    /// Every other rank's worlds, once its share has ended.
+    fn gather(&self) -> Result<Vec<PlacedWorld>, Error>;
+}
+
+/// Runs `job` and writes its outputs, with the worlds of `peers` where it is rank 0 of an MPI
+/// run; a shard writes the checkpoint of its end instead, for `motorlex merge` to join.
+pub(super) fn execute(job: Job, peers: Option<&dyn Peers>) -> Result<(), Error> {
     let Job {
         scenario,
         points,
         dir,
         threads,
+        shard,
         spec,
         from,
         replay,
     } = job;
-    let shard = spec.as_ref().map_or(Shard::WHOLE, |s| s.shard);
     // A resumed run's log is checked before anything in its folder changes.
     let log = match &from {
         None => {
@@ -227,14 +235,7 @@ pub(super) fn execute(job: Job) -> Result<(), Error> {
         }
     };
     let played = shard.reps_of_every_point(&setups);
-    let total = (played.iter())
-        .map(|(p, _, reps)| {
-            let setup = &setups[*p];
-            [setup.iterations, setup.population.robots]
-                .into_iter()
-                .fold(reps.len() as u64, |n, m| n.saturating_mul(u64::from(m)))
-        })
-        .fold(0, u64::saturating_add);
+    let total = robot_iterations(&setups, &played);
     let repetitions: u64 = played.iter().map(|(_, _, reps)| reps.len() as u64).sum();
     let (done_before, reps_before) = from.as_ref().map_or((0, 0), |f| done_in(&f.state));
     // Shown on a terminal once the run has lasted a second, whatever its size: a single
@@ -313,14 +314,27 @@ pub(super) fn execute(job: Job) -> Result<(), Error> {
     };
     let elapsed = started.elapsed();
     progress.finish();
-    if let (Some(spec), None) = (spec.as_ref().filter(|_| !shard.is_whole()), in_stretches) {
+    let results = match peers {
+        Some(peers) => {
+            let others = peers.gather()?;
+            for (point, condition, _, batch) in &others {
+                log.record(&points[*point], *condition, batch);
+            }
+            let mut worlds = experiment::worlds_of(shard, &setups, results);
+            worlds.extend(others);
+            experiment::join(&setups, worlds).map_err(|e| Error::Ranks(e.to_string()))?
+        }
+        None => results,
+    };
+    let a_shard = !shard.is_whole() && peers.is_none();
+    if let (Some(spec), None, true) = (&spec, in_stretches, a_shard) {
         let view = ended(&played, &results);
         let mut writer = Writer::new(dir.join("checkpoint"), spec.format, spec.keep);
         writer.write(&header(spec, view.step)?, &view)?;
         writer.finish()?;
     }
     log.finish()?;
-    if !shard.is_whole() {
+    if a_shard {
         show(&shard_line(shard, &points, &played, &dir));
         show(&timing_line(
             total - done_before,
@@ -331,11 +345,25 @@ pub(super) fn execute(job: Job) -> Result<(), Error> {
     }
     let origin = spec.and_then(|spec| spec.origin);
     write_run(&dir, &points, &results, &provenance, origin, threads)?;
-    show(&format!(
-        "\n{}",
-        timing_line(total - done_before, elapsed, &dir)
-    ));
+    // Every rank's robot-iterations, where the run was shared among ranks.
+    let made = match peers {
+        Some(_) => robot_iterations(&setups, &Shard::WHOLE.reps_of_every_point(&setups)),
+        None => total - done_before,
+    };
+    show(&format!("\n{}", timing_line(made, elapsed, &dir)));
     Ok(())
+}
+
+/// Robot-iterations in the repetitions `played` of `setups`' points and conditions.
+fn robot_iterations(setups: &[Arc<Setup>], played: &[(usize, usize, std::ops::Range<u32>)]) -> u64 {
+    (played.iter())
+        .map(|(p, _, reps)| {
+            let setup = &setups[*p];
+            [setup.iterations, setup.population.robots]
+                .into_iter()
+                .fold(reps.len() as u64, |n, m| n.saturating_mul(u64::from(m)))
+        })
+        .fold(0, u64::saturating_add)
 }
 
 /// The command line, program name first.

@@ -196,6 +196,21 @@ fn fmt_range(reps: &Range<u32>) -> String {
     }
 }
 
+/// A world's results with where they belong: (point, condition, repetitions, results).
+pub type PlacedWorld = (usize, usize, Range<u32>, WorldResults);
+
+/// The results of `shard` of a run of `setups` as one world per point and condition it
+/// played, from the results [`super::run_points`] gave for it.
+pub fn worlds_of(
+    shard: Shard,
+    setups: &[Arc<Setup>],
+    mut results: Vec<Vec<WorldResults>>,
+) -> Vec<PlacedWorld> {
+    (shard.reps_of_every_point(setups).into_iter())
+        .map(|(p, c, reps)| (p, c, reps, std::mem::take(&mut results[p][c])))
+        .collect()
+}
+
 /// Refuses worlds of a run of `setups`, each as (point, condition, repetitions) and sorted
 /// so, that do not hold every repetition of every point and condition once.
 pub fn cover(
@@ -241,7 +256,7 @@ pub fn cover(
 /// order; refused unless they hold every repetition once.
 pub fn join(
     setups: &[Arc<Setup>],
-    mut worlds: Vec<(usize, usize, Range<u32>, WorldResults)>,
+    mut worlds: Vec<PlacedWorld>,
 ) -> Result<Vec<Vec<WorldResults>>, JoinError> {
     worlds.sort_by_key(|(p, c, reps, _)| (*p, *c, reps.start));
     let plan: Vec<_> = (worlds.iter())

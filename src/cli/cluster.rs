@@ -1,0 +1,61 @@
+//! `mpirun -np K motorlex run SCENARIO`: the run shared among K MPI ranks. Rank r plays
+//! shard r + 1 of K (its share of the repetitions and sweep points), and rank 0 gathers every
+//! rank's worlds and writes the outputs, byte-identical to one process. A build without the
+//! `mpi` feature has no [`Cluster`], and refuses to be started as several ranks.
+
+#[cfg(feature = "mpi")]
+mod ranks;
+
+#[cfg(feature = "mpi")]
+pub(super) use ranks::Cluster;
+
+#[cfg(not(feature = "mpi"))]
+pub(super) use without::Cluster;
+
+/// The environment variables by which MPI launchers (OpenMPI's mpirun, Slurm's srun with
+/// PMI or PMIx) tell a process how many ranks were started.
+const LAUNCHED: [&str; 3] = ["OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"];
+
+/// How many ranks the launcher says it started, if this process was launched as one.
+fn launched() -> Option<u32> {
+    LAUNCHED
+        .iter()
+        .find_map(|var| std::env::var(var).ok()?.parse().ok())
+}
+
+#[cfg(not(feature = "mpi"))]
+mod without {
+    use crate::cli::run::Job;
+    use crate::error::Error;
+
+    /// No MPI in this build: never a value.
+    pub enum Cluster {}
+
+    impl Cluster {
+        /// None, or a refusal where a launcher started this process as one of several ranks.
+        pub fn start() -> Result<Option<Self>, Error> {
+            match super::launched() {
+                Some(ranks) if ranks > 1 => Err(Error::Usage(format!(
+                    "started as one of {ranks} MPI ranks, but this motorlex was built without \
+                     MPI: build it with `cargo build --release --features mpi`"
+                ))),
+                _ => Ok(None),
+            }
+        }
+
+        /// Whether this is rank 0.
+        pub fn is_root(&self) -> bool {
+            match *self {}
+        }
+
+        /// Waits for every rank.
+        pub fn barrier(&self) {
+            match *self {}
+        }
+
+        /// Runs `job` across the ranks.
+        pub fn execute(&self, _: Job, _: bool) -> Result<(), Error> {
+            match *self {}
+        }
+    }
+}

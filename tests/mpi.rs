@@ -1,0 +1,236 @@
+//! `mpirun -np K motorlex run ...` (cargo feature `mpi`): the outputs of one process for
+//! K = 1, 2, 3, bad input said once, and a rank that dies ends the run.
+//!
+//! These tests need a build with `--features mpi` and OpenMPI's `mpirun`. Without either they
+//! say on the terminal that they were skipped, and why; `.ci/run` installs OpenMPI, sets
+//! `MOTORLEX_REQUIRE_MPI` (so that a skip fails) and runs
+//! `cargo test --features mpi --test mpi`.
+
+mod common;
+
+use common::{motorlex, outputs, text};
+use serde_json::Value;
+use std::io::Write as _;
+use std::path::Path;
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+fn s(path: &Path) -> &str {
+    path.to_str().unwrap()
+}
+
+/// Whether test `test` can run; if not, says on the terminal that it is skipped and why (a
+/// failure where `MOTORLEX_REQUIRE_MPI` is set).
+fn can_run(test: &str) -> bool {
+    let why = if !cfg!(feature = "mpi") {
+        "motorlex is built without the mpi feature (cargo test --features mpi --test mpi)"
+    } else if Command::new("mpirun").arg("--version").output().is_err() {
+        "OpenMPI's mpirun is not installed (.ci/run installs openmpi-bin and libopenmpi-dev)"
+    } else {
+        return true;
+    };
+    assert!(
+        std::env::var_os("MOTORLEX_REQUIRE_MPI").is_none(),
+        "MOTORLEX_REQUIRE_MPI is set, but {why}"
+    );
+    // Past the test harness's capture, so that the skip shows on the terminal.
+    let _ = writeln!(std::io::stderr(), "SKIPPED {test}: {why}");
+    false
+}
+
+/// `mpirun -np K motorlex ARGS`, on one machine as root if need be.
+fn mpirun(ranks: u32, args: &[&str]) -> Command {
+    let mut command = Command::new("mpirun");
+    command
+        .args(["--oversubscribe", "-np", &ranks.to_string()])
+        .arg(env!("CARGO_BIN_EXE_motorlex"))
+        .args(args)
+        .env("OMPI_ALLOW_RUN_AS_ROOT", "1")
+        .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+        .env("OMPI_MCA_btl", "self,vader")
+        // No network transports: the ranks share this machine.
+        .env("OMPI_MCA_pml", "ob1");
+    command
+}
+
+fn ranks_run(ranks: u32, args: &[&str]) -> Output {
+    mpirun(ranks, args).output().expect("mpirun starts")
+}
+
+/// Every robot's line in `runs.jsonl` with its point and condition, sorted (worlds are dealt
+/// by rank and thread count).
+fn robots_logged(dir: &Path) -> Vec<String> {
+    let log = std::fs::read_to_string(dir.join("runs.jsonl")).unwrap();
+    let mut robots: Vec<String> = log
+        .lines()
+        .flat_map(|line| {
+            let world: Value = serde_json::from_str(line).unwrap();
+            let at = format!("{} {}", world["parameters"], world["condition"]);
+            let robots = world["robots"].as_array().unwrap().clone();
+            robots.into_iter().map(move |r| format!("{at} {r}"))
+        })
+        .collect();
+    robots.sort();
+    robots
+}
+
+#[test]
+fn one_two_or_three_ranks_write_the_outputs_of_one_process() {
+    if !can_run("one_two_or_three_ranks_write_the_outputs_of_one_process") {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    for (scenario, reps) in [
+        ("scenarios/population_memory.ron", "2"),
+        ("scenarios/paper_vocabulary.ron", "5"),
+    ] {
+        let alone = dir.path().join("alone");
+        let run = motorlex(&["run", scenario, "--reps", reps, "--out", s(&alone)]);
+        assert_eq!(run.status.code(), Some(0), "{}", text(&run.stderr));
+        let mut expected = outputs(&alone);
+        expected.remove("runs.jsonl");
+        for k in 1..=3 {
+            let out = dir.path().join(format!("ranks-{k}"));
+            let run = ranks_run(k, &["run", scenario, "--reps", reps, "--out", s(&out)]);
+            assert_eq!(run.status.code(), Some(0), "{k}: {}", text(&run.stderr));
+            let summaries = text(&run.stdout).matches("robot-iterations in").count();
+            assert_eq!(summaries, 1, "{k} ranks: one summary, by rank 0");
+            let mut got = outputs(&out);
+            got.remove("runs.jsonl");
+            assert_eq!(
+                expected.keys().collect::<Vec<_>>(),
+                got.keys().collect::<Vec<_>>()
+            );
+            for (name, bytes) in &expected {
+                assert!(*bytes == got[name], "{scenario}, {k} ranks: {name} differs");
+            }
+            assert_eq!(robots_logged(&alone), robots_logged(&out), "{k} ranks");
+            std::fs::remove_dir_all(&out).unwrap();
+        }
+        std::fs::remove_dir_all(&alone).unwrap();
+    }
+}
+
+#[test]
+fn bad_input_is_said_once_and_refused_by_every_rank() {
+    if !can_run("bad_input_is_said_once_and_refused_by_every_rank") {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.ron");
+    let src = std::fs::read_to_string("scenarios/paper_control.ron").unwrap();
+    std::fs::write(&bad, src.replace("iterations: 300", "iterations: -3")).unwrap();
+    let out = dir.path().join("out");
+    let cases: [(&[&str], &str); 3] = [
+        (
+            &["run", s(&bad), "--out", s(&out)],
+            "iterations must be at least 1",
+        ),
+        (
+            &["run", "scenarios/population_100k.ron", "--out", s(&out)],
+            "2 MPI ranks share a run's repetitions and sweep points, and this run has 1",
+        ),
+        (
+            &[
+                "run",
+                "scenarios/paper_control.ron",
+                "--checkpoint-every",
+                "10",
+                "--out",
+                s(&out),
+            ],
+            "an MPI run is not checkpointed yet",
+        ),
+    ];
+    for (args, says) in cases {
+        let run = ranks_run(2, args);
+        let stderr = text(&run.stderr);
+        assert_eq!(run.status.code(), Some(2), "{args:?}: {stderr}");
+        assert_eq!(
+            stderr.matches(says).count(),
+            1,
+            "{args:?}: said once: {stderr}"
+        );
+        assert!(!out.join("summary.json").exists(), "{args:?}");
+    }
+}
+
+/// The pid of the process that mpirun (pid `parent`) started as rank `rank`, once it runs.
+fn rank_pid(parent: u32, rank: u32) -> Option<u32> {
+    let wanted = format!("OMPI_COMM_WORLD_RANK={rank}");
+    for entry in std::fs::read_dir("/proc").ok()?.flatten() {
+        let Ok(pid) = entry.file_name().to_string_lossy().parse::<u32>() else {
+            continue;
+        };
+        let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).unwrap_or_default();
+        // The parent's pid is the fourth field, after the command's closing parenthesis.
+        let ppid = stat
+            .rsplit_once(')')
+            .and_then(|(_, rest)| rest.split_whitespace().nth(1)?.parse::<u32>().ok());
+        let environ = std::fs::read(format!("/proc/{pid}/environ")).unwrap_or_default();
+        let is_rank = environ.split(|&b| b == 0).any(|v| v == wanted.as_bytes());
+        if ppid == Some(parent) && is_rank {
+            return Some(pid);
+        }
+    }
+    None
+}
+
+#[test]
+fn a_rank_that_dies_ends_the_run_without_a_hang() {
+    if !can_run("a_rank_that_dies_ends_the_run_without_a_hang") {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let mut child = mpirun(
+        2,
+        &[
+            "run",
+            "scenarios/paper_motor.ron",
+            "--reps",
+            "100000",
+            "--out",
+            s(&out),
+        ],
+    )
+    .stdout(Stdio::null())
+    .stderr(Stdio::piped())
+    .spawn()
+    .expect("mpirun starts");
+    let started = Instant::now();
+    let victim = loop {
+        if let Some(pid) = rank_pid(child.id(), 1) {
+            break pid;
+        }
+        assert!(
+            started.elapsed() < Duration::from_secs(60),
+            "rank 1 never started"
+        );
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    std::thread::sleep(Duration::from_millis(1500));
+    let killed = Command::new("kill")
+        .args(["-9", &victim.to_string()])
+        .status();
+    assert!(killed.unwrap().success());
+    let ended = Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        if ended.elapsed() > Duration::from_secs(60) {
+            let _ = child.kill();
+            panic!("the run hangs after rank 1 died");
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    let mut stderr = String::new();
+    std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut stderr).unwrap();
+    assert!(!status.success(), "{stderr}");
+    assert!(
+        stderr.contains("rank 1"),
+        "the dead rank is named: {stderr}"
+    );
+    assert!(!out.join("summary.json").exists());
+}
