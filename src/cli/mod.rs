@@ -206,7 +206,7 @@ fn threads_of(threads: Option<usize>) -> Result<Option<usize>, Error> {
 
 /// Runs a parsed command line; returns the process exit code's error, if any. Where `run` is
 /// one of several MPI ranks, rank 0 says why the run was refused, and every rank waits for it
-/// to have said so before it exits.
+/// to have said so before it exits (mpirun ends every rank once one exits with an error).
 pub fn execute(cli: Cli) -> Result<(), Error> {
     let ranks = match cli.task {
         Task::Run { .. } => cluster::Cluster::start()?,
@@ -216,10 +216,12 @@ pub fn execute(cli: Cli) -> Result<(), Error> {
     let Some(ranks) = ranks else {
         return done;
     };
-    if let (Err(e), true) = (&done, ranks.is_root()) {
-        eprintln!("{e}");
+    if let Err(e) = &done {
+        if ranks.is_root() {
+            eprintln!("{e}");
+        }
+        ranks.barrier();
     }
-    ranks.barrier();
     done.map_err(|e| Error::Quiet(e.exit_code()))
 }
 

@@ -1,7 +1,8 @@
 //! The ranks of an MPI run and what passes between them: at the start, whether rank 0 could
 //! claim the output folder (one broadcast byte); at the end, each rank's worlds to rank 0
 //! (their postcard encoding: one gathered length per rank, then the bytes, point to point,
-//! in messages of at most [`CHUNK`] bytes, since MPI counts are 32-bit).
+//! in messages of at most [`CHUNK`] bytes, since MPI counts are 32-bit). Rank 0 says on
+//! stderr how long it waited for the others and how long their results took to arrive.
 
 use crate::cli::run::{self, Job, Peers};
 use crate::error::Error;
@@ -10,6 +11,7 @@ use mpi::Threading;
 use mpi::environment::Universe;
 use mpi::topology::SimpleCommunicator;
 use mpi::traits::*;
+use std::time::Instant;
 
 /// Most bytes in one message.
 const CHUNK: usize = 1 << 30;
@@ -106,11 +108,28 @@ impl Cluster {
     }
 }
 
-/// Worker threads for each rank: the cores of its node shared among the ranks on it.
+/// Worker threads for each rank: the cores it may run on where the launcher bound it to
+/// some (mpirun's default, `--map-by slot:PE=T`, or srun's `--cpus-per-task`); otherwise the
+/// node's cores shared among the ranks on it.
 fn threads_per_rank(world: &SimpleCommunicator) -> usize {
+    let mine = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let online = std::fs::read_to_string("/sys/devices/system/cpu/online")
+        .ok()
+        .and_then(|list| cpus_in(&list));
+    if online.is_some_and(|online| mine < online) {
+        return mine;
+    }
     let on_node = world.split_shared(0).size().max(1) as usize;
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    (cores / on_node).max(1)
+    (mine / on_node).max(1)
+}
+
+/// How many CPUs a Linux CPU list names ("0-3,8-11" names 8), if it reads.
+fn cpus_in(list: &str) -> Option<usize> {
+    list.trim().split(',').try_fold(0, |n, part| {
+        let (first, last) = part.split_once('-').unwrap_or((part, part));
+        let (first, last): (usize, usize) = (first.parse().ok()?, last.parse().ok()?);
+        Some(n + last.checked_sub(first)? + 1)
+    })
 }
 
 /// A rank other than 0: runs its share and sends its worlds to rank 0.
@@ -144,8 +163,10 @@ struct Gather<'a> {
 
 impl Peers for Gather<'_> {
     fn gather(&self) -> Result<Vec<PlacedWorld>, Error> {
+        let waiting = Instant::now();
         let mut lengths = vec![0u64; self.world.size() as usize];
         (self.world.process_at_rank(0)).gather_into_root(&0u64, &mut lengths[..]);
+        let (waited, receiving) = (waiting.elapsed(), Instant::now());
         let mut worlds = Vec::new();
         for (rank, &length) in lengths.iter().enumerate().skip(1) {
             let mut bytes = vec![0u8; length as usize];
@@ -157,6 +178,26 @@ impl Peers for Gather<'_> {
                 .map_err(|e| Error::Ranks(format!("rank {rank}'s results do not decode: {e}")))?;
             worlds.extend(theirs);
         }
+        eprintln!(
+            "rank 0: waited {:.3} s for the other {} ranks to end, then received and decoded \
+             their results ({} bytes) in {:.3} s",
+            waited.as_secs_f64(),
+            lengths.len() - 1,
+            lengths.iter().sum::<u64>(),
+            receiving.elapsed().as_secs_f64()
+        );
         Ok(worlds)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn cpu_lists_are_counted() {
+        assert_eq!(super::cpus_in("0-1\n"), Some(2));
+        assert_eq!(super::cpus_in("0-3,8-11"), Some(8));
+        assert_eq!(super::cpus_in("0,2,4"), Some(3));
+        assert_eq!(super::cpus_in("3-1"), None);
+        assert_eq!(super::cpus_in("a"), None);
     }
 }
