@@ -8,8 +8,7 @@
 
 mod common;
 
-use common::{motorlex, outputs, text};
-use serde_json::Value;
+use common::{motorlex, outputs, robots_logged, text};
 use std::io::Write as _;
 use std::path::Path;
 use std::process::{Command, Output, Stdio};
@@ -55,23 +54,6 @@ fn mpirun(ranks: u32, args: &[&str]) -> Command {
 
 fn ranks_run(ranks: u32, args: &[&str]) -> Output {
     mpirun(ranks, args).output().expect("mpirun starts")
-}
-
-/// Every robot's line in `runs.jsonl` with its point and condition, sorted (worlds are dealt
-/// by rank and thread count).
-fn robots_logged(dir: &Path) -> Vec<String> {
-    let log = std::fs::read_to_string(dir.join("runs.jsonl")).unwrap();
-    let mut robots: Vec<String> = log
-        .lines()
-        .flat_map(|line| {
-            let world: Value = serde_json::from_str(line).unwrap();
-            let at = format!("{} {}", world["parameters"], world["condition"]);
-            let robots = world["robots"].as_array().unwrap().clone();
-            robots.into_iter().map(move |r| format!("{at} {r}"))
-        })
-        .collect();
-    robots.sort();
-    robots
 }
 
 #[test]

@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{motorlex, outputs, run_into, text};
+use common::{motorlex, outputs, robots_logged, run_into, text};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 
@@ -27,23 +27,6 @@ fn merge(shards: &[&Path], out: &Path) -> std::process::Output {
     args.extend(shards.iter().map(|d| s(d)));
     args.extend(["--out", s(out)]);
     motorlex(&args)
-}
-
-/// Every robot's line in `runs.jsonl`, with its point and condition, sorted: a run's log
-/// groups robots by world, and worlds are dealt by thread count and shard.
-fn robots_logged(dir: &Path) -> Vec<String> {
-    let log = std::fs::read_to_string(dir.join("runs.jsonl")).unwrap();
-    let mut robots: Vec<String> = log
-        .lines()
-        .flat_map(|line| {
-            let world: Value = serde_json::from_str(line).unwrap();
-            let at = format!("{} {}", world["parameters"], world["condition"]);
-            let robots = world["robots"].as_array().unwrap().clone();
-            robots.into_iter().map(move |r| format!("{at} {r}"))
-        })
-        .collect();
-    robots.sort();
-    robots
 }
 
 /// The whole run's outputs but for `runs.jsonl`, and its robots' log lines.

@@ -4,8 +4,8 @@
 mod cluster;
 mod describe;
 mod fork;
-mod merge;
 mod run;
+mod shards;
 mod snapshot;
 
 use crate::checkpoint::{self, Format, Keep, RunSpec};
@@ -16,7 +16,7 @@ use crate::physics::Physics;
 use crate::scenario::{self, bodies};
 use clap::{Parser, Subcommand};
 use describe::{describe, describe_body, robot_iterations};
-pub use merge::MergeError;
+pub use shards::MergeError;
 use std::path::PathBuf;
 
 /// Simulates robots that learn nouns and verbs from a caregiver.
@@ -426,7 +426,7 @@ fn dispatch(cli: Cli, ranks: Option<&cluster::Cluster>) -> Result<(), Error> {
             out,
             threads,
             force,
-        } => merge::merge(&dirs, &out, threads_of(threads)?, force),
+        } => shards::merge(&dirs, &out, threads_of(threads)?, force),
         Task::Fork {
             dir,
             at,

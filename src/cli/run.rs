@@ -2,14 +2,14 @@
 //! checkpoints and its outputs.
 
 use super::describe::size;
-use super::show;
+use super::{shards, show};
 use crate::checkpoint::{
     self, Checkpoint, CheckpointError, FORMAT_VERSION, Header, RunSpec, Writer,
 };
 use crate::error::{Diagnostics, Error, Located};
 use crate::experiment::{
-    self, ExperimentState, JobView, PlacedWorld, Progress as Stage, ProgressView, Shard, StateView,
-    StretchError, Stretches, WorldResults, memory,
+    self, ExperimentState, PlacedWorld, Progress as Stage, Shard, StateView, StretchError,
+    Stretches, WorldResults, memory,
 };
 use crate::physics::Physics;
 use crate::report::{
@@ -328,14 +328,14 @@ pub(super) fn execute(job: Job, peers: Option<&dyn Peers>) -> Result<(), Error> 
     };
     let a_shard = !shard.is_whole() && peers.is_none();
     if let (Some(spec), None, true) = (&spec, in_stretches, a_shard) {
-        let view = ended(&played, &results);
+        let view = shards::ended(&played, &results);
         let mut writer = Writer::new(dir.join("checkpoint"), spec.format, spec.keep);
         writer.write(&header(spec, view.step)?, &view)?;
         writer.finish()?;
     }
     log.finish()?;
     if a_shard {
-        show(&shard_line(shard, &points, &played, &dir));
+        show(&shards::played(shard, &points, &played, &dir));
         show(&timing_line(
             total - done_before,
             elapsed,
@@ -371,61 +371,6 @@ pub(super) fn command_line() -> Vec<String> {
     std::env::args_os()
         .map(|a| a.to_string_lossy().into_owned())
         .collect()
-}
-
-/// The state of a shard whose worlds have all ended: one world per point and condition it
-/// played, `results` being the run's results.
-fn ended<'a>(
-    played: &[(usize, usize, std::ops::Range<u32>)],
-    results: &'a [Vec<WorldResults>],
-) -> StateView<'a> {
-    let step = (results.iter().flatten())
-        .flat_map(|r| r.caregivers.iter().map(|c| u64::from(c.steps)))
-        .max()
-        .unwrap_or(0);
-    let jobs = (played.iter())
-        .map(|(point, condition, reps)| JobView {
-            point: *point,
-            condition: *condition,
-            reps: reps.clone(),
-            progress: ProgressView::Done(&results[*point][*condition]),
-        })
-        .collect();
-    StateView { step, jobs }
-}
-
-/// What a shard run says when it ends: which repetitions it played and how to join it.
-fn shard_line(
-    shard: Shard,
-    points: &[Point],
-    played: &[(usize, usize, std::ops::Range<u32>)],
-    dir: &Path,
-) -> String {
-    let setup = points.first().map(|p| &p.setup);
-    let name = setup.map_or("", |s| s.name.as_str());
-    let mut out = format!("{name}: shard {shard} played\n");
-    for (point, condition, reps) in played {
-        let setup = &points[*point].setup;
-        let values: Vec<String> = (points[*point].parameters.iter())
-            .map(|(f, v)| format!("{f} = {v}"))
-            .collect();
-        let at = if values.is_empty() {
-            String::new()
-        } else {
-            format!(" ({})", values.join(", "))
-        };
-        let reps = match reps.len() {
-            1 => format!("repetition {}", reps.start),
-            _ => format!("repetitions {} to {}", reps.start, reps.end - 1),
-        };
-        out += &format!("  {}{at}: {reps}\n", setup.conditions[*condition].name);
-    }
-    out += &format!(
-        "join the {} shards into the run's outputs with: motorlex merge {} ... --out DIR\n",
-        shard.count(),
-        dir.display()
-    );
-    out
 }
 
 /// Writes the outputs of a run of `points` that ended with `results` into `dir`, and shows

@@ -115,3 +115,20 @@ pub fn assert_same_outputs(expected: &Path, got: &Path) {
         );
     }
 }
+
+/// Every robot's line in `runs.jsonl`, with its point and condition, sorted: a run's log
+/// groups robots by world, and worlds are dealt by thread count, shard and rank.
+pub fn robots_logged(dir: &Path) -> Vec<String> {
+    let log = std::fs::read_to_string(dir.join("runs.jsonl")).unwrap();
+    let mut robots: Vec<String> = log
+        .lines()
+        .flat_map(|line| {
+            let world: serde_json::Value = serde_json::from_str(line).unwrap();
+            let at = format!("{} {}", world["parameters"], world["condition"]);
+            let robots = world["robots"].as_array().unwrap().clone();
+            robots.into_iter().map(move |r| format!("{at} {r}"))
+        })
+        .collect();
+    robots.sort();
+    robots
+}

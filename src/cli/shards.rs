@@ -1,11 +1,13 @@
-//! `motorlex merge`: the shards of a run, each the end checkpoint of `run --shard I/N`,
-//! joined into the outputs the whole run would have written.
+//! Shards of a run: what `run --shard I/N` leaves (the checkpoint of its end, every world
+//! ended) and says, and `motorlex merge`, which joins the shards into the outputs the whole
+//! run would have written.
 
 use super::run::{self, command_line, write_run};
 use crate::checkpoint::{self, Checkpoint};
 use crate::error::Error;
-use crate::experiment::{self, Progress, Shard, WorldResults};
+use crate::experiment::{self, JobView, Progress, ProgressView, Shard, StateView, WorldResults};
 use crate::report::{Provenance, RunLog, prepare_output, read_provenance, write_provenance};
+use crate::scenario::Point;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
@@ -76,6 +78,61 @@ fn list(count: u32, indexes: &[u32]) -> String {
         1 => format!("shard {} is", shown.join("")),
         _ => format!("shards {}{more} are", shown.join(", ")),
     }
+}
+
+/// The state of a shard whose worlds have all ended: one world per point and condition it
+/// played, `results` being the run's results.
+pub(super) fn ended<'a>(
+    played: &[(usize, usize, std::ops::Range<u32>)],
+    results: &'a [Vec<WorldResults>],
+) -> StateView<'a> {
+    let step = (results.iter().flatten())
+        .flat_map(|r| r.caregivers.iter().map(|c| u64::from(c.steps)))
+        .max()
+        .unwrap_or(0);
+    let jobs = (played.iter())
+        .map(|(point, condition, reps)| JobView {
+            point: *point,
+            condition: *condition,
+            reps: reps.clone(),
+            progress: ProgressView::Done(&results[*point][*condition]),
+        })
+        .collect();
+    StateView { step, jobs }
+}
+
+/// What a shard run says when it ends: which repetitions it played and how to join it.
+pub(super) fn played(
+    shard: Shard,
+    points: &[Point],
+    played: &[(usize, usize, std::ops::Range<u32>)],
+    dir: &Path,
+) -> String {
+    let setup = points.first().map(|p| &p.setup);
+    let name = setup.map_or("", |s| s.name.as_str());
+    let mut out = format!("{name}: shard {shard} played\n");
+    for (point, condition, reps) in played {
+        let setup = &points[*point].setup;
+        let values: Vec<String> = (points[*point].parameters.iter())
+            .map(|(f, v)| format!("{f} = {v}"))
+            .collect();
+        let at = if values.is_empty() {
+            String::new()
+        } else {
+            format!(" ({})", values.join(", "))
+        };
+        let reps = match reps.len() {
+            1 => format!("repetition {}", reps.start),
+            _ => format!("repetitions {} to {}", reps.start, reps.end - 1),
+        };
+        out += &format!("  {}{at}: {reps}\n", setup.conditions[*condition].name);
+    }
+    out += &format!(
+        "join the {} shards into the run's outputs with: motorlex merge {} ... --out DIR\n",
+        shard.count(),
+        dir.display()
+    );
+    out
 }
 
 /// A shard's folder and its end checkpoint.
