@@ -133,7 +133,7 @@ fn bad_input_is_said_once_and_refused_by_every_rank() {
             1,
             "{args:?}: said once: {stderr}"
         );
-        assert!(!out.join("summary.json").exists(), "{args:?}");
+        assert!(!out.exists(), "{args:?}: nothing is written");
     }
 }
 

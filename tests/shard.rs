@@ -56,6 +56,10 @@ fn three_shards_of_a_sweep_merge_into_the_whole_run() {
         assert!(!shard.join("summary.json").exists(), "a shard is not a run");
         assert!(shard.join("runs.jsonl").exists());
     }
+    let into_a_shard = merge(&[&shards[0], &shards[1], &shards[2]], &shards[1]);
+    assert_eq!(into_a_shard.status.code(), Some(2));
+    assert!(text(&into_a_shard.stderr).contains("a folder of its own, not shard 2/3's"));
+    assert!(!shards[1].join("summary.json").exists());
     let merged = dir.path().join("merged");
     let out = merge(&[&shards[2], &shards[0], &shards[1]], &merged);
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));

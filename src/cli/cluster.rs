@@ -43,13 +43,13 @@ mod without {
             }
         }
 
-        /// Whether this is rank 0.
-        pub fn is_root(&self) -> bool {
+        /// Whether the ranks have agreed on starting the run.
+        pub fn agreed(&self) -> bool {
             match *self {}
         }
 
-        /// Waits for every rank.
-        pub fn barrier(&self) {
+        /// Every rank's word on whether the run can start.
+        pub fn agree(&self, _: Option<&Error>) -> Result<(), Error> {
             match *self {}
         }
 

@@ -205,24 +205,18 @@ fn threads_of(threads: Option<usize>) -> Result<Option<usize>, Error> {
 }
 
 /// Runs a parsed command line; returns the process exit code's error, if any. Where `run` is
-/// one of several MPI ranks, rank 0 says why the run was refused, and every rank waits for it
-/// to have said so before it exits (mpirun ends every rank once one exits with an error).
+/// one of several MPI ranks, a rank refused before the ranks agreed tells them (see
+/// [`cluster::Cluster::agree`]).
 pub fn execute(cli: Cli) -> Result<(), Error> {
     let ranks = match cli.task {
         Task::Run { .. } => cluster::Cluster::start()?,
         _ => None,
     };
     let done = dispatch(cli, ranks.as_ref());
-    let Some(ranks) = ranks else {
-        return done;
-    };
-    if let Err(e) = &done {
-        if ranks.is_root() {
-            eprintln!("{e}");
-        }
-        ranks.barrier();
+    match (ranks, done) {
+        (Some(ranks), Err(e)) if !ranks.agreed() => ranks.agree(Some(&e)),
+        (_, done) => done,
     }
-    done.map_err(|e| Error::Quiet(e.exit_code()))
 }
 
 fn dispatch(cli: Cli, ranks: Option<&cluster::Cluster>) -> Result<(), Error> {

@@ -312,20 +312,26 @@ pub(super) fn execute(job: Job, peers: Option<&dyn Peers>) -> Result<(), Error> 
             results
         }
     };
-    let elapsed = started.elapsed();
     progress.finish();
     let results = match peers {
         Some(peers) => {
-            let others = peers.gather()?;
-            for (point, condition, _, batch) in &others {
+            let mut worlds = experiment::worlds_of(shard, &setups, results);
+            let mine = worlds.len();
+            worlds.extend(peers.gather()?);
+            let mut plan: Vec<_> = (worlds.iter())
+                .map(|(p, c, reps, _)| (*p, *c, reps.clone()))
+                .collect();
+            plan.sort_by_key(|(p, c, reps)| (*p, *c, reps.start));
+            experiment::cover(&setups, &plan).map_err(|e| Error::Ranks(e.to_string()))?;
+            for (point, condition, _, batch) in &worlds[mine..] {
                 log.record(&points[*point], *condition, batch);
             }
-            let mut worlds = experiment::worlds_of(shard, &setups, results);
-            worlds.extend(others);
             experiment::join(&setups, worlds).map_err(|e| Error::Ranks(e.to_string()))?
         }
         None => results,
     };
+    // Every rank's share included, where the run was shared among ranks.
+    let elapsed = started.elapsed();
     let a_shard = !shard.is_whole() && peers.is_none();
     if let (Some(spec), None, true) = (&spec, in_stretches, a_shard) {
         let view = shards::ended(&played, &results);

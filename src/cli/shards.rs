@@ -5,10 +5,11 @@
 use super::run::{self, command_line, write_run};
 use crate::checkpoint::{self, Checkpoint};
 use crate::error::Error;
-use crate::experiment::{self, JobView, Progress, ProgressView, Shard, StateView, WorldResults};
+use crate::experiment::{
+    self, JobView, PlacedWorld, Progress, ProgressView, Shard, StateView, WorldResults,
+};
 use crate::report::{Provenance, RunLog, prepare_output, read_provenance, write_provenance};
 use crate::scenario::Point;
-use std::ops::Range;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
@@ -142,6 +143,12 @@ struct Found {
     checkpoint: Checkpoint,
 }
 
+/// Whether `a` and `b` are one folder (both existing).
+fn same_folder(a: &Path, b: &Path) -> bool {
+    let real = |p: &Path| std::fs::canonicalize(p).ok();
+    real(a).is_some_and(|a| real(b) == Some(a))
+}
+
 /// Reads the end checkpoint of the shard in `dir`.
 fn read_shard(dir: &Path) -> Result<Found, Error> {
     let (path, checkpoint, skipped) = checkpoint::latest(&dir.join("checkpoint"))?;
@@ -197,6 +204,9 @@ fn check(shards: &[Found]) -> Result<(), MergeError> {
                 other.run.shard
             )));
         }
+        if other.run.origin != head.run.origin {
+            return Err(differs("forked from another run or step".into()));
+        }
         if other.scenario_hash != head.scenario_hash {
             return Err(differs(
                 "another scenario, seed, number of repetitions or physics".into(),
@@ -230,18 +240,39 @@ pub(super) fn merge(
     threads: Option<usize>,
     force: bool,
 ) -> Result<(), Error> {
-    let shards = dirs
+    let mut shards = dirs
         .iter()
         .map(|dir| read_shard(dir))
         .collect::<Result<Vec<_>, _>>()?;
     check(&shards)?;
+    if let Some(shard) = shards.iter().find(|s| same_folder(&s.dir, out)) {
+        return Err(Error::Usage(format!(
+            "--out {}: the merged run goes into a folder of its own, not shard {}'s",
+            out.display(),
+            shard.checkpoint.header.run.shard
+        )));
+    }
+    // Shard 1's run, provenance and replay stand for the run's, whatever the order given.
+    shards.sort_by_key(|s| s.checkpoint.header.run.shard.index());
     let count = shards.len();
-    let (dir, path) = (shards[0].dir.clone(), shards[0].path.clone());
     let header = shards[0].checkpoint.header.clone();
     let spec = &header.run;
-    let points = run::points_of(spec, &path, header.scenario_hash)?;
+    let points = run::points_of(spec, &shards[0].path, header.scenario_hash)?;
     let setups = run::setups(&points);
-    let mut worlds: Vec<(usize, usize, Range<u32>, WorldResults)> = Vec::new();
+    let provenance = Provenance {
+        command: command_line(),
+        ..match read_provenance(&shards[0].dir)? {
+            Some(kept) => kept,
+            None => Provenance {
+                motorlex: env!("CARGO_PKG_VERSION").to_owned(),
+                scenario: spec.scenario.display().to_string(),
+                scenario_hash: format!("{:016x}", header.scenario_hash),
+                command: Vec::new(),
+                replay: None,
+            },
+        }
+    };
+    let mut worlds: Vec<PlacedWorld> = Vec::new();
     for found in shards {
         for job in found.checkpoint.state.jobs {
             if let Progress::Done(results) = job.progress {
@@ -262,19 +293,6 @@ pub(super) fn merge(
     }
     log.finish()?;
     let results = experiment::join(&setups, worlds).map_err(MergeError::from)?;
-    let provenance = Provenance {
-        command: command_line(),
-        ..match read_provenance(&dir)? {
-            Some(kept) => kept,
-            None => Provenance {
-                motorlex: env!("CARGO_PKG_VERSION").to_owned(),
-                scenario: spec.scenario.display().to_string(),
-                scenario_hash: format!("{:016x}", header.scenario_hash),
-                command: Vec::new(),
-                replay: None,
-            },
-        }
-    };
     write_provenance(out, &provenance)?;
     let origin = spec.origin.clone();
     write_run(out, &points, &results, &provenance, origin, threads)?;

@@ -16,11 +16,28 @@ use std::str::FromStr;
 use std::sync::Arc;
 use thiserror::Error;
 
-/// Shard `index` of `count` equal shares of a run (`--shard I/N`, or an MPI rank).
+/// Shard `index` of `count` equal shares of a run (`--shard I/N`, or an MPI rank); read back
+/// only where 1 <= index <= count.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(try_from = "ShardFields")]
 pub struct Shard {
     index: u32,
     count: u32,
+}
+
+/// A shard as stored, before it is checked.
+#[derive(Deserialize)]
+struct ShardFields {
+    index: u32,
+    count: u32,
+}
+
+impl TryFrom<ShardFields> for Shard {
+    type Error = ShardError;
+
+    fn try_from(fields: ShardFields) -> Result<Self, ShardError> {
+        Shard::new(fields.index, fields.count)
+    }
 }
 
 /// Why a shard cannot be had.
@@ -304,6 +321,17 @@ mod tests {
         for bad in ["2", "a/4", "2/4/1", "-1/4", ""] {
             assert_eq!(bad.parse::<Shard>(), Err(ShardError::Syntax(bad.into())));
         }
+    }
+
+    #[test]
+    fn a_stored_shard_out_of_range_is_refused() {
+        let stored = postcard::to_allocvec(&(3u32, 2u32)).unwrap();
+        assert!(postcard::from_bytes::<Shard>(&stored).is_err());
+        let good = postcard::to_allocvec(&Shard::new(2, 3).unwrap()).unwrap();
+        assert_eq!(
+            postcard::from_bytes::<Shard>(&good),
+            Ok(Shard { index: 2, count: 3 })
+        );
     }
 
     #[test]

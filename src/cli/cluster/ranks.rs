@@ -1,16 +1,19 @@
-//! The ranks of an MPI run and what passes between them: at the start, whether rank 0 could
-//! claim the output folder (one broadcast byte); at the end, each rank's worlds to rank 0
-//! (their postcard encoding: one gathered length per rank, then the bytes, point to point,
-//! in messages of at most [`CHUNK`] bytes, since MPI counts are 32-bit). Rank 0 says on
-//! stderr how long it waited for the others and how long their results took to arrive.
+//! The ranks of an MPI run and what passes between them. At the start: the ranks on each
+//! node (a communicator split), then whether every rank can start (an all-reduce of one byte,
+//! rank 0's byte broadcast, a barrier). At the end, each rank's worlds to rank 0: their
+//! postcard encoding, one gathered length per rank, then the bytes point to point in messages
+//! of at most [`CHUNK`] bytes, since MPI counts are 32-bit. Rank 0 says on stderr how long it
+//! waited for the others and how long their results took to arrive.
 
 use crate::cli::run::{self, Job, Peers};
 use crate::error::Error;
 use crate::experiment::{self, PlacedWorld, Shard, ShardError};
 use mpi::Threading;
+use mpi::collective::SystemOperation;
 use mpi::environment::Universe;
 use mpi::topology::SimpleCommunicator;
 use mpi::traits::*;
+use std::cell::Cell;
 use std::time::Instant;
 
 /// Most bytes in one message.
@@ -21,43 +24,99 @@ pub struct Cluster {
     universe: Universe,
     rank: i32,
     size: i32,
+    /// Worker threads for this rank's share where `--threads` does not say.
+    threads: usize,
+    /// Whether the ranks have agreed on starting the run (see [`Cluster::agree`]).
+    agreed: Cell<bool>,
 }
 
 impl Cluster {
-    /// MPI, started where a launcher started this process as a rank; `None` otherwise.
+    /// MPI, started where a launcher started this process as a rank; `None` otherwise. Every
+    /// rank finds the ranks on its node here, before anything can fail on some ranks only.
     pub fn start() -> Result<Option<Self>, Error> {
-        if super::launched().is_none() {
+        let Some(launched) = super::launched() else {
             return Ok(None);
-        }
+        };
         let Some((universe, _)) = mpi::initialize_with_threading(Threading::Funneled) else {
             return Ok(None);
         };
         let world = universe.world();
         let (rank, size) = (world.rank(), world.size());
+        if launched > 1 && size == 1 {
+            return Err(Error::Usage(format!(
+                "the launcher started {launched} ranks, but MPI sees this one alone: is motorlex \
+                 built against the launcher's MPI (for srun, which --mpi plugin)?"
+            )));
+        }
+        let on_node = world.split_shared(0).size().max(1) as usize;
         Ok(Some(Self {
             universe,
             rank,
             size,
+            threads: threads_per_rank(on_node),
+            agreed: Cell::new(false),
         }))
     }
 
-    /// Whether this is rank 0, which writes the outputs.
-    pub fn is_root(&self) -> bool {
-        self.rank == 0
+    /// Whether the ranks have agreed on starting the run, either way.
+    pub fn agreed(&self) -> bool {
+        self.agreed.get()
     }
 
-    /// Waits for every rank to come here.
-    pub fn barrier(&self) {
-        self.universe.world().barrier();
+    /// Every rank's word on whether the run can start, `refusal` being this rank's reason
+    /// not to: the run starts only where no rank refuses. Rank 0 says its reason; another
+    /// rank says its own ("rank R: ...") where rank 0 had none, so that a reason that every
+    /// rank shares is said once. Each rank calls this once: every rank says what it has to
+    /// say before any rank leaves, since mpirun ends every rank once one exits with an error.
+    pub fn agree(&self, refusal: Option<&Error>) -> Result<(), Error> {
+        self.agreed.set(true);
+        let world = self.universe.world();
+        if let (Some(e), 0) = (refusal, self.rank) {
+            eprintln!("{e}");
+        }
+        let mine = refusal.map_or(0, |e| e.exit_code().max(1));
+        let mut worst = 0u8;
+        world.all_reduce_into(&mine, &mut worst, SystemOperation::max());
+        let mut root = mine;
+        world.process_at_rank(0).broadcast_into(&mut root);
+        if let (Some(e), true, 0) = (refusal, self.rank != 0, root) {
+            eprintln!("rank {}: {e}", self.rank);
+        }
+        world.barrier();
+        match worst {
+            0 => Ok(()),
+            code => Err(Error::Quiet(code)),
+        }
     }
 
     /// Runs this rank's share of `job`; rank 0 writes the outputs into the folder it claims
     /// (refused if it holds an earlier run, unless `force`). A rank that fails once the run
     /// has begun says so, naming itself, and aborts every rank with its exit code.
     pub fn execute(&self, mut job: Job, force: bool) -> Result<(), Error> {
+        let refusal = self.share(&mut job).err().or_else(|| match self.rank {
+            0 => run::claim_folder(&job.dir, force).err(),
+            _ => None,
+        });
+        self.agree(refusal.as_ref())?;
+        let world = self.universe.world();
+        let done = match (self.size, self.rank) {
+            (1, _) => run::execute(job, None),
+            (_, 0) => run::execute(job, Some(&Gather { world: &world })),
+            _ => serve(&world, job),
+        };
+        if let Err(e) = done {
+            eprintln!("rank {}: {e}", self.rank);
+            world.abort(i32::from(e.exit_code()));
+        }
+        Ok(())
+    }
+
+    /// Gives `job` this rank's share of the run and its threads; refused where the run
+    /// cannot be shared among the ranks.
+    fn share(&self, job: &mut Job) -> Result<(), Error> {
+        job.threads = job.threads.or(Some(self.threads));
         if self.size == 1 {
-            run::claim_folder(&job.dir, force)?;
-            return run::execute(job, None);
+            return Ok(());
         }
         if !job.shard.is_whole() {
             return Err(Error::Usage(
@@ -67,8 +126,8 @@ impl Cluster {
         }
         if job.spec.is_some() {
             return Err(Error::Usage(
-                "an MPI run is not checkpointed yet: leave out --checkpoint-every (and the \
-                 scenario's checkpoint), or checkpoint shards (--shard I/N) instead"
+                "an MPI run is not checkpointed yet: leave out --checkpoint-every and the \
+                 scenario's `checkpoint` field, or checkpoint shards (--shard I/N) instead"
                     .into(),
             ));
         }
@@ -84,43 +143,18 @@ impl Cluster {
                 )),
                 e => Error::Usage(e.to_string()),
             })?;
-        let world = self.universe.world();
-        job.threads = job.threads.or_else(|| Some(threads_per_rank(&world)));
-        let claimed = match self.rank {
-            0 => run::claim_folder(&job.dir, force),
-            _ => Ok(()),
-        };
-        let mut ok = u8::from(claimed.is_ok());
-        world.process_at_rank(0).broadcast_into(&mut ok);
-        claimed?;
-        if ok == 0 {
-            return Err(Error::Usage("rank 0 refused the output folder".into()));
-        }
-        let done = match self.rank {
-            0 => run::execute(job, Some(&Gather { world: &world })),
-            _ => serve(&world, job),
-        };
-        if let Err(e) = done {
-            eprintln!("rank {}: {e}", self.rank);
-            world.abort(i32::from(e.exit_code()));
-        }
         Ok(())
     }
 }
 
-/// Worker threads for each rank: the cores it may run on where the launcher bound it to
-/// some (mpirun's default, `--map-by slot:PE=T`, or srun's `--cpus-per-task`); otherwise the
-/// node's cores shared among the ranks on it.
-fn threads_per_rank(world: &SimpleCommunicator) -> usize {
+/// Worker threads for a rank, one of `on_node` on its node: the cores it may run on (those
+/// the launcher bound it to, if it did), but no more than its share of the node's.
+fn threads_per_rank(on_node: usize) -> usize {
     let mine = std::thread::available_parallelism().map_or(1, |n| n.get());
     let online = std::fs::read_to_string("/sys/devices/system/cpu/online")
         .ok()
         .and_then(|list| cpus_in(&list));
-    if online.is_some_and(|online| mine < online) {
-        return mine;
-    }
-    let on_node = world.split_shared(0).size().max(1) as usize;
-    (mine / on_node).max(1)
+    mine.min(online.unwrap_or(mine) / on_node).max(1)
 }
 
 /// How many CPUs a Linux CPU list names ("0-3,8-11" names 8), if it reads.
