@@ -75,7 +75,8 @@ pub enum Error {
     /// missing, damaged or mismatched checkpoint).
     #[error("{0}")]
     Checkpoint(#[from] crate::checkpoint::CheckpointError),
-    /// Said already, by rank 0 of an MPI run: the process only exits with code `.0`.
+    /// Said already by the ranks of an MPI run as they agreed not to start: the process only
+    /// exits with code `.0`.
     #[error("")]
     Quiet(u8),
     /// The ranks of an MPI run did not agree (exit code 1: one of them failed).
