@@ -315,18 +315,18 @@ pub(super) fn execute(job: Job, peers: Option<&dyn Peers>) -> Result<(), Error> 
     progress.finish();
     let results = match peers {
         Some(peers) => {
+            let ranks = |e: experiment::JoinError| Error::Ranks(e.to_string());
             let mut worlds = experiment::worlds_of(shard, &setups, results);
-            let mine = worlds.len();
             worlds.extend(peers.gather()?);
-            let mut plan: Vec<_> = (worlds.iter())
-                .map(|(p, c, reps, _)| (*p, *c, reps.clone()))
-                .collect();
-            plan.sort_by_key(|(p, c, reps)| (*p, *c, reps.start));
-            experiment::cover(&setups, &plan).map_err(|e| Error::Ranks(e.to_string()))?;
-            for (point, condition, _, batch) in &worlds[mine..] {
+            experiment::order(&setups, &mut worlds).map_err(ranks)?;
+            // This rank's worlds are in the log already.
+            let own = |(p, c, reps, _): &PlacedWorld| {
+                (played.iter()).any(|(q, d, r)| (p, c, reps.start) == (q, d, r.start))
+            };
+            for (point, condition, _, batch) in worlds.iter().filter(|w| !own(w)) {
                 log.record(&points[*point], *condition, batch);
             }
-            experiment::join(&setups, worlds).map_err(|e| Error::Ranks(e.to_string()))?
+            experiment::join(&setups, worlds).map_err(ranks)?
         }
         None => results,
     };

@@ -280,11 +280,7 @@ pub(super) fn merge(
             }
         }
     }
-    worlds.sort_by_key(|(p, c, reps, _)| (*p, *c, reps.start));
-    let plan: Vec<_> = (worlds.iter())
-        .map(|(p, c, reps, _)| (*p, *c, reps.clone()))
-        .collect();
-    experiment::cover(&setups, &plan).map_err(MergeError::from)?;
+    experiment::order(&setups, &mut worlds).map_err(MergeError::from)?;
     run::claim_folder(out, force)?;
     prepare_output(out)?;
     let log = RunLog::create(out)?;

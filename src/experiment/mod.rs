@@ -28,7 +28,7 @@ mod stretches;
 
 pub use batch::{Batch, PARALLEL_ROBOTS};
 pub use lineage::{Lineage, RepLineage};
-pub use shard::{JoinError, PlacedWorld, Shard, ShardError, cover, join, worlds_of};
+pub use shard::{JoinError, PlacedWorld, Shard, ShardError, join, order, worlds_of};
 pub use stretches::{
     ExperimentState, JobState, JobView, Progress, ProgressView, StateView, StretchError, Stretches,
     run_in_stretches,

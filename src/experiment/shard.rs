@@ -228,14 +228,13 @@ pub fn worlds_of(
         .collect()
 }
 
-/// Refuses worlds of a run of `setups`, each as (point, condition, repetitions) and sorted
-/// so, that do not hold every repetition of every point and condition once.
-pub fn cover(
-    setups: &[Arc<Setup>],
-    worlds: &[(usize, usize, Range<u32>)],
-) -> Result<(), JoinError> {
+/// Sorts the worlds of a run of `setups` by point, condition and first repetition, and
+/// refuses them unless they hold every repetition of every point and condition once.
+pub fn order(setups: &[Arc<Setup>], worlds: &mut [PlacedWorld]) -> Result<(), JoinError> {
+    worlds.sort_by_key(|(p, c, reps, _)| (*p, *c, reps.start));
     let mut next: Vec<Vec<u32>> = setups.iter().map(|s| vec![0; s.conditions.len()]).collect();
-    for (point, condition, reps) in worlds.iter().cloned() {
+    for (point, condition, reps, _) in worlds.iter() {
+        let (point, condition, reps) = (*point, *condition, reps.clone());
         let Some(at) = next.get_mut(point).and_then(|p| p.get_mut(condition)) else {
             return Err(JoinError::Unknown { point, condition });
         };
@@ -275,11 +274,7 @@ pub fn join(
     setups: &[Arc<Setup>],
     mut worlds: Vec<PlacedWorld>,
 ) -> Result<Vec<Vec<WorldResults>>, JoinError> {
-    worlds.sort_by_key(|(p, c, reps, _)| (*p, *c, reps.start));
-    let plan: Vec<_> = (worlds.iter())
-        .map(|(p, c, reps, _)| (*p, *c, reps.clone()))
-        .collect();
-    cover(setups, &plan)?;
+    order(setups, &mut worlds)?;
     let mut out: Vec<Vec<WorldResults>> = setups
         .iter()
         .map(|s| vec![WorldResults::default(); s.conditions.len()])
