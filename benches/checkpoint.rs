@@ -9,7 +9,7 @@
 use divan::Bencher;
 use divan::counter::BytesCount;
 use motorlex::checkpoint::{Format, Header, Keep, RunSpec, Writer};
-use motorlex::experiment::{Batch, JobView, ProgressView, StateView};
+use motorlex::experiment::{Batch, JobView, Part, ProgressView, StateView};
 use motorlex::scenario;
 use std::path::Path;
 use std::sync::{Arc, LazyLock, Mutex};
@@ -33,12 +33,10 @@ static WORLD: LazyLock<Mutex<Batch>> = LazyLock::new(|| {
 });
 
 fn view_of(batch: &mut Batch) -> StateView<'_> {
-    let job = JobView {
-        point: 0,
-        condition: 0,
-        reps: 0..1,
-        progress: ProgressView::Running(Box::new(batch.view())),
-    };
+    let job = JobView::new(
+        &Part::whole(0, 0, 0..1),
+        ProgressView::Running(Box::new(batch.view())),
+    );
     StateView {
         step: STEP,
         jobs: vec![job],

@@ -1,5 +1,6 @@
 //! `mpirun -np K motorlex run ...` (cargo feature `mpi`): the outputs of one process for
-//! K = 1, 2, 3, bad input said once, and a rank that dies ends the run.
+//! K = 1, 2, 3 (a sweep, repetitions, and one world cut at caregivers), bad input said once,
+//! and a rank that dies ends the run.
 //!
 //! These tests need a build with `--features mpi` and OpenMPI's `mpirun`. Without either they
 //! say on the terminal that they were skipped, and why; `.ci/run` installs OpenMPI, sets
@@ -56,15 +57,33 @@ fn ranks_run(ranks: u32, args: &[&str]) -> Output {
     mpirun(ranks, args).output().expect("mpirun starts")
 }
 
+/// `population_100k` made small, 300 robots and 30 caregivers for 100 iterations, with
+/// `population` added to its population's fields.
+fn small_population(population: &str) -> String {
+    let text = std::fs::read_to_string("scenarios/population_100k.ron").unwrap();
+    let (from, to) = (
+        "population: Population(robots: 100000, caregivers: 10000)",
+        format!("population: Population(robots: 300, caregivers: 30{population})"),
+    );
+    assert!(text.contains(from) && text.contains("iterations: 300"));
+    text.replace(from, &to)
+        .replace("iterations: 300", "iterations: 100")
+}
+
 #[test]
 fn one_two_or_three_ranks_write_the_outputs_of_one_process() {
     if !can_run("one_two_or_three_ranks_write_the_outputs_of_one_process") {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
+    // One world of 300 robots and 30 caregivers: K ranks hold 30 / K caregivers each, with
+    // their robots.
+    let one_world = dir.path().join("one_world.ron");
+    std::fs::write(&one_world, small_population("")).unwrap();
     for (scenario, reps) in [
         ("scenarios/population_memory.ron", "2"),
         ("scenarios/paper_vocabulary.ron", "5"),
+        (s(&one_world), "1"),
     ] {
         let alone = dir.path().join("alone");
         let run = motorlex(&["run", scenario, "--reps", reps, "--out", s(&alone)]);
@@ -102,15 +121,33 @@ fn bad_input_is_said_once_and_refused_by_every_rank() {
     let bad = dir.path().join("bad.ron");
     let src = std::fs::read_to_string("scenarios/paper_control.ron").unwrap();
     std::fs::write(&bad, src.replace("iterations: 300", "iterations: -3")).unwrap();
+    let redealt = dir.path().join("redealt.ron");
+    std::fs::write(
+        &redealt,
+        small_population(", pairing: Reshuffle(every: 10)"),
+    )
+    .unwrap();
     let out = dir.path().join("out");
-    let cases: [(&[&str], &str); 3] = [
+    let cases: [(&[&str], &str); 4] = [
         (
             &["run", s(&bad), "--out", s(&out)],
             "iterations must be at least 1",
         ),
         (
-            &["run", "scenarios/population_100k.ron", "--out", s(&out)],
-            "2 MPI ranks share a run's repetitions and sweep points, and this run has 1",
+            &["run", s(&redealt), "--out", s(&out)],
+            "2 MPI ranks share a run's repetitions, and this run has 1 (points x conditions x \
+             reps), which cannot be cut at caregivers: its robots are dealt anew",
+        ),
+        (
+            &[
+                "run",
+                "scenarios/paper_control.ron",
+                "--reps",
+                "1",
+                "--out",
+                s(&out),
+            ],
+            "this run has 1 caregiver in all its repetitions: start at most 1 rank",
         ),
         (
             &[

@@ -86,6 +86,64 @@ fn the_shards_of_a_run_with_generations_carry_every_generation() {
 }
 
 #[test]
+fn repetitions_cut_at_caregivers_merge_into_the_whole_run() {
+    let dir = tempfile::tempdir().unwrap();
+    // Five points of one repetition each, with 37 caregivers among them, on seven shards;
+    // the caregivers answer one robot a step, so that robots wait and parts of one
+    // repetition end at different steps.
+    let scenario = "scenarios/population_caregiver_load.ron";
+    let whole = dir.path().join("whole");
+    run_into(scenario, &["--reps", "1"], &whole);
+    let shards: Vec<PathBuf> = (1..=7)
+        .map(|i| shard(scenario, &["--reps", "1"], (i, 7), dir.path()))
+        .collect();
+    let merged = dir.path().join("merged");
+    let refs: Vec<&Path> = shards.iter().rev().map(PathBuf::as_path).collect();
+    let out = merge(&refs[..6], &merged);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("shard 1/7 is missing"));
+    let out = merge(&refs, &merged);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert_merged_is_whole(&whole, &merged);
+    // A caregiver group that attends the later robots: its part holds robots 2 and 3, the
+    // other part robots 0 and 1.
+    let mixed = std::fs::read_to_string("scenarios/mixed_speaker_gesturer.ron").unwrap();
+    let swapped = dir.path().join("swapped.ron");
+    let attends = [
+        "attends: [\"gesturer\", \"beside_gesturer\"]",
+        "attends: [\"beside_speaker\"]",
+    ];
+    assert!(attends.iter().all(|a| mixed.contains(a)));
+    let text_of = mixed
+        .replace(attends[0], "attends: [\"@\"]")
+        .replace(attends[1], attends[0])
+        .replace("attends: [\"@\"]", attends[1]);
+    std::fs::write(&swapped, text_of).unwrap();
+    let swapped = s(&swapped);
+    let whole = dir.path().join("whole-mixed");
+    run_into(swapped, &["--reps", "1"], &whole);
+    let one = dir.path().join("mixed-1");
+    let run = motorlex(&[
+        "run",
+        swapped,
+        "--reps",
+        "1",
+        "--shard",
+        "1/2",
+        "--out",
+        s(&one),
+    ]);
+    let said = text(&run.stdout);
+    assert!(said.contains("mixed: repetition 0, caregivers 0"), "{said}");
+    let two = dir.path().join("mixed-2");
+    run_into(swapped, &["--reps", "1", "--shard", "2/2"], &two);
+    let merged = dir.path().join("merged-mixed");
+    let out = merge(&[&one, &two], &merged);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert_merged_is_whole(&whole, &merged);
+}
+
+#[test]
 fn a_shard_stopped_after_a_checkpoint_resumes_and_merges() {
     let dir = tempfile::tempdir().unwrap();
     let scenario = "scenarios/paper_motor.ron";
@@ -142,12 +200,22 @@ fn shard_values_out_of_range_are_refused() {
         ("a/3", "is not I/N"),
         (
             "1/41",
-            "--shard 1/41: the run has 40 repetitions in all (points x conditions x reps), fewer than 41 shards",
+            "--shard 1/41: the run has 40 repetitions in all (points x conditions x reps) and 40 caregivers in them, fewer than 41 shards",
+        ),
+        (
+            "1/9 generations",
+            "--shard 1/9: the run has 1 repetition in all (points x conditions x reps), fewer than 9 shards, and it cannot be cut at caregivers: its generations' robots are taught",
         ),
     ] {
+        let (value, scenario, reps) = match value.split_once(' ') {
+            Some((value, _)) => (value, "scenarios/generations_own_words.ron", "1"),
+            None => (value, "scenarios/paper_vocabulary.ron", "20"),
+        };
         let run = motorlex(&[
             "run",
-            "scenarios/paper_vocabulary.ron",
+            scenario,
+            "--reps",
+            reps,
             "--shard",
             value,
             "--out",

@@ -323,12 +323,13 @@ struct JobOutline<R, C> {
     point: usize,
     condition: usize,
     reps: Range<u32>,
-    part: Part<R, C>,
+    caregivers: Option<Range<u32>>,
+    standing: Standing<R, C>,
 }
 
 /// Where one world of an outline stands.
 #[derive(Serialize, Deserialize)]
-enum Part<R, C> {
+enum Standing<R, C> {
     /// Running: its clock, its caregivers, and the blocks of robots, needs and objects that
     /// follow for it.
     Running {
@@ -354,13 +355,13 @@ fn blocks_of(state: &StateView, spare: Vec<Vec<u8>>) -> Vec<Vec<u8>> {
     let mut pieces = Vec::new();
     let mut jobs = Vec::with_capacity(state.jobs.len());
     for job in &state.jobs {
-        let part = match &job.progress {
-            ProgressView::Done(results) => Part::Done(*results),
+        let standing = match &job.progress {
+            ProgressView::Done(results) => Standing::Done(*results),
             ProgressView::Running(world) => {
                 pieces.extend(world.robots.chunks(PER_BLOCK).map(Piece::Robots));
                 pieces.extend(world.needs.chunks(PER_BLOCK).map(Piece::Needs));
                 pieces.extend(world.objects.chunks(PER_BLOCK).map(Piece::Objects));
-                Part::Running {
+                Standing::Running {
                     clock: world.clock,
                     caregivers: world.caregivers.as_slice(),
                     blocks: [
@@ -375,7 +376,8 @@ fn blocks_of(state: &StateView, spare: Vec<Vec<u8>>) -> Vec<Vec<u8>> {
             point: job.point,
             condition: job.condition,
             reps: job.reps.clone(),
-            part,
+            caregivers: job.caregivers.clone(),
+            standing,
         });
     }
     let outline = Outline {
@@ -566,9 +568,9 @@ fn assemble(blocks: &[&[u8]]) -> Result<ExperimentState, String> {
     }
     let mut jobs = Vec::with_capacity(outline.jobs.len());
     for job in outline.jobs {
-        let progress = match job.part {
-            Part::Done(results) => Progress::Done(results),
-            Part::Running {
+        let progress = match job.standing {
+            Standing::Done(results) => Progress::Done(results),
+            Standing::Running {
                 clock,
                 caregivers,
                 blocks: [robots, needs, objects],
@@ -587,6 +589,7 @@ fn assemble(blocks: &[&[u8]]) -> Result<ExperimentState, String> {
             point: job.point,
             condition: job.condition,
             reps: job.reps,
+            caregivers: job.caregivers,
             progress,
         });
     }

@@ -68,12 +68,14 @@ impl Fixture {
                 point: 0,
                 condition: 0,
                 reps: 0..1,
+                caregivers: Some(0..1),
                 progress: ProgressView::Running(Box::new(self.running.view())),
             },
             JobView {
                 point: 0,
                 condition: 0,
                 reps: 1..3,
+                caregivers: None,
                 progress: ProgressView::Done(&self.ended),
             },
         ];

@@ -8,7 +8,7 @@ use crate::checkpoint::{
 };
 use crate::error::{Diagnostics, Error, Located};
 use crate::experiment::{
-    self, ExperimentState, PlacedWorld, Progress as Stage, Shard, StateView, StretchError,
+    self, ExperimentState, Part, PlacedWorld, Progress as Stage, Shard, StateView, StretchError,
     Stretches, WorldResults, memory,
 };
 use crate::physics::Physics;
@@ -234,9 +234,9 @@ pub(super) fn execute(job: Job, peers: Option<&dyn Peers>) -> Result<(), Error> 
             made
         }
     };
-    let played = shard.reps_of_every_point(&setups);
+    let played = shard.parts_of_every_point(&setups);
     let total = robot_iterations(&setups, &played);
-    let repetitions: u64 = played.iter().map(|(_, _, reps)| reps.len() as u64).sum();
+    let repetitions: u64 = played.iter().map(|part| part.reps.len() as u64).sum();
     let (done_before, reps_before) = from.as_ref().map_or((0, 0), |f| done_in(&f.state));
     // Shown on a terminal once the run has lasted a second, whatever its size: a single
     // robot's verb model takes longer to train than 10^6 robot-iterations take to run, so
@@ -320,11 +320,8 @@ pub(super) fn execute(job: Job, peers: Option<&dyn Peers>) -> Result<(), Error> 
             worlds.extend(peers.gather()?);
             experiment::order(&setups, &mut worlds).map_err(ranks)?;
             // This rank's worlds are in the log already.
-            let own = |(p, c, reps, _): &PlacedWorld| {
-                (played.iter()).any(|(q, d, r)| (p, c, reps.start) == (q, d, r.start))
-            };
-            for (point, condition, _, batch) in worlds.iter().filter(|w| !own(w)) {
-                log.record(&points[*point], *condition, batch);
+            for (part, batch) in worlds.iter().filter(|(part, _)| !played.contains(part)) {
+                log.record(&points[part.point], part.condition, batch);
             }
             experiment::join(&setups, worlds).map_err(ranks)?
         }
@@ -332,15 +329,15 @@ pub(super) fn execute(job: Job, peers: Option<&dyn Peers>) -> Result<(), Error> 
     };
     // Every rank's share included, where the run was shared among ranks.
     let elapsed = started.elapsed();
-    let a_shard = !shard.is_whole() && peers.is_none();
-    if let (Some(spec), None, true) = (&spec, in_stretches, a_shard) {
-        let view = shards::ended(&played, &results);
-        let mut writer = Writer::new(dir.join("checkpoint"), spec.format, spec.keep);
-        writer.write(&header(spec, view.step)?, &view)?;
-        writer.finish()?;
-    }
-    log.finish()?;
-    if a_shard {
+    if !shard.is_whole() && peers.is_none() {
+        if let (Some(spec), None) = (&spec, in_stretches) {
+            let worlds = experiment::worlds_of(shard, &setups, results);
+            let view = shards::ended(&worlds);
+            let mut writer = Writer::new(dir.join("checkpoint"), spec.format, spec.keep);
+            writer.write(&header(spec, view.step)?, &view)?;
+            writer.finish()?;
+        }
+        log.finish()?;
         show(&shards::played(shard, &points, &played, &dir));
         show(&timing_line(
             total - done_before,
@@ -349,25 +346,24 @@ pub(super) fn execute(job: Job, peers: Option<&dyn Peers>) -> Result<(), Error> 
         ));
         return Ok(());
     }
+    log.finish()?;
     let origin = spec.and_then(|spec| spec.origin);
     write_run(&dir, &points, &results, &provenance, origin, threads)?;
     // Every rank's robot-iterations, where the run was shared among ranks.
     let made = match peers {
-        Some(_) => robot_iterations(&setups, &Shard::WHOLE.reps_of_every_point(&setups)),
+        Some(_) => robot_iterations(&setups, &Shard::WHOLE.parts_of_every_point(&setups)),
         None => total - done_before,
     };
     show(&format!("\n{}", timing_line(made, elapsed, &dir)));
     Ok(())
 }
 
-/// Robot-iterations in the repetitions `played` of `setups`' points and conditions.
-fn robot_iterations(setups: &[Arc<Setup>], played: &[(usize, usize, std::ops::Range<u32>)]) -> u64 {
+/// Robot-iterations in the parts `played` of `setups`' points and conditions.
+fn robot_iterations(setups: &[Arc<Setup>], played: &[Part]) -> u64 {
     (played.iter())
-        .map(|(p, _, reps)| {
-            let setup = &setups[*p];
-            [setup.iterations, setup.population.robots]
-                .into_iter()
-                .fold(reps.len() as u64, |n, m| n.saturating_mul(u64::from(m)))
+        .map(|part| {
+            let setup = &setups[part.point];
+            (part.robots(setup)).saturating_mul(u64::from(setup.iterations))
         })
         .fold(0, u64::saturating_add)
 }

@@ -6,7 +6,7 @@ use super::run::{self, command_line, write_run};
 use crate::checkpoint::{self, Checkpoint};
 use crate::error::Error;
 use crate::experiment::{
-    self, JobView, PlacedWorld, Progress, ProgressView, Shard, StateView, WorldResults,
+    self, JobView, Part, PlacedWorld, Progress, ProgressView, Shard, StateView,
 };
 use crate::report::{Provenance, RunLog, prepare_output, read_provenance, write_provenance};
 use crate::scenario::Point;
@@ -81,40 +81,26 @@ fn list(count: u32, indexes: &[u32]) -> String {
     }
 }
 
-/// The state of a shard whose worlds have all ended: one world per point and condition it
-/// played, `results` being the run's results.
-pub(super) fn ended<'a>(
-    played: &[(usize, usize, std::ops::Range<u32>)],
-    results: &'a [Vec<WorldResults>],
-) -> StateView<'a> {
-    let step = (results.iter().flatten())
-        .flat_map(|r| r.caregivers.iter().map(|c| u64::from(c.steps)))
+/// The state of a shard whose worlds have all ended, `worlds` being what it played.
+pub(super) fn ended(worlds: &[PlacedWorld]) -> StateView<'_> {
+    let step = (worlds.iter())
+        .flat_map(|(_, r)| r.caregivers.iter().map(|c| u64::from(c.steps)))
         .max()
         .unwrap_or(0);
-    let jobs = (played.iter())
-        .map(|(point, condition, reps)| JobView {
-            point: *point,
-            condition: *condition,
-            reps: reps.clone(),
-            progress: ProgressView::Done(&results[*point][*condition]),
-        })
+    let jobs = (worlds.iter())
+        .map(|(part, results)| JobView::new(part, ProgressView::Done(results)))
         .collect();
     StateView { step, jobs }
 }
 
 /// What a shard run says when it ends: which repetitions it played and how to join it.
-pub(super) fn played(
-    shard: Shard,
-    points: &[Point],
-    played: &[(usize, usize, std::ops::Range<u32>)],
-    dir: &Path,
-) -> String {
+pub(super) fn played(shard: Shard, points: &[Point], played: &[Part], dir: &Path) -> String {
     let setup = points.first().map(|p| &p.setup);
     let name = setup.map_or("", |s| s.name.as_str());
     let mut out = format!("{name}: shard {shard} played\n");
-    for (point, condition, reps) in played {
-        let setup = &points[*point].setup;
-        let values: Vec<String> = (points[*point].parameters.iter())
+    for part in played {
+        let setup = &points[part.point].setup;
+        let values: Vec<String> = (points[part.point].parameters.iter())
             .map(|(f, v)| format!("{f} = {v}"))
             .collect();
         let at = if values.is_empty() {
@@ -122,11 +108,8 @@ pub(super) fn played(
         } else {
             format!(" ({})", values.join(", "))
         };
-        let reps = match reps.len() {
-            1 => format!("repetition {}", reps.start),
-            _ => format!("repetitions {} to {}", reps.start, reps.end - 1),
-        };
-        out += &format!("  {}{at}: {reps}\n", setup.conditions[*condition].name);
+        let condition = &setup.conditions[part.condition].name;
+        out += &format!("  {condition}{at}: {part}\n");
     }
     out += &format!(
         "join the {} shards into the run's outputs with: motorlex merge {} ... --out DIR\n",
@@ -275,8 +258,9 @@ pub(super) fn merge(
     let mut worlds: Vec<PlacedWorld> = Vec::new();
     for found in shards {
         for job in found.checkpoint.state.jobs {
+            let part = job.part();
             if let Progress::Done(results) = job.progress {
-                worlds.push((job.point, job.condition, job.reps, results));
+                worlds.push((part, results));
             }
         }
     }
@@ -284,8 +268,8 @@ pub(super) fn merge(
     run::claim_folder(out, force)?;
     prepare_output(out)?;
     let log = RunLog::create(out)?;
-    for (point, condition, _, batch) in &worlds {
-        log.record(&points[*point], *condition, batch);
+    for (part, batch) in &worlds {
+        log.record(&points[part.point], part.condition, batch);
     }
     log.finish()?;
     let results = experiment::join(&setups, worlds).map_err(MergeError::from)?;

@@ -1,7 +1,7 @@
 //! One world of repetitions on its way: spawned anew or restored from a state, run in
 //! stretches of steps, and collected once every robot has had its iterations.
 
-use super::{WorldResults, collect, keep_teachers};
+use super::{Part, WorldResults, collect, keep_teachers};
 use crate::replay::Tape;
 use crate::scenario::Setup;
 use crate::systems;
@@ -31,9 +31,15 @@ pub struct Batch {
 impl Batch {
     /// The world of repetitions `reps` of condition `condition`, before its first step.
     pub fn new(setup: Arc<Setup>, condition: usize, reps: Range<u32>) -> Self {
-        let mut world = world::new_world(setup.clone(), condition);
-        for rep in reps {
-            world::spawn_rep(&mut world, rep);
+        Self::of(setup, &Part::whole(0, condition, reps))
+    }
+
+    /// The world of `part` (of `setup`'s point), before its first step.
+    pub fn of(setup: Arc<Setup>, part: &Part) -> Self {
+        let mut world = world::new_world(setup.clone(), part.condition);
+        let caregivers = part.carers(&setup);
+        for rep in part.reps.clone() {
+            world::spawn_part(&mut world, rep, caregivers.clone());
         }
         Self::ready(setup, world)
     }

@@ -123,9 +123,7 @@ pub fn estimate(
     // The worlds as a run deals them out.
     let mut per_world: Vec<u64> = super::jobs(setups, shard, workers as u32)
         .into_iter()
-        .map(|(point, _, reps)| {
-            u64::from(setups[point].population.robots).saturating_mul(reps.len() as u64)
-        })
+        .map(|part| part.robots(&setups[part.point]))
         .collect();
     per_world.sort_unstable_by(|a, b| b.cmp(a));
     let held = if all_at_once {

@@ -28,7 +28,9 @@ mod stretches;
 
 pub use batch::{Batch, PARALLEL_ROBOTS};
 pub use lineage::{Lineage, RepLineage};
-pub use shard::{JoinError, PlacedWorld, Shard, ShardError, join, order, worlds_of};
+pub use shard::{
+    JoinError, Part, PlacedWorld, Shard, ShardError, join, order, why_uncut, worlds_of,
+};
 pub use stretches::{
     ExperimentState, JobState, JobView, Progress, ProgressView, StateView, StretchError, Stretches,
     run_in_stretches,
@@ -136,6 +138,31 @@ impl WorldResults {
         self.robots.extend(other.robots);
         self.caregivers.extend(other.caregivers);
         self.lineage.extend(other.lineage);
+    }
+
+    /// Its repetitions before `end`, taken out of it (each of its lists being in rep order).
+    fn take_reps(&mut self, end: u32) -> WorldResults {
+        fn front<T>(list: &mut Vec<T>, before: impl Fn(&T) -> bool) -> Vec<T> {
+            let rest = list.split_off(list.partition_point(before));
+            std::mem::replace(list, rest)
+        }
+        WorldResults {
+            robots: front(&mut self.robots, |r| r.id.rep < end),
+            caregivers: front(&mut self.caregivers, |c| c.id.rep < end),
+            lineage: front(&mut self.lineage, |l| l.rep < end),
+        }
+    }
+
+    /// The results of repetitions cut at caregivers, put back as their one world would have
+    /// left them: robots and caregivers in (rep, index) order, and every caregiver of a
+    /// repetition with the steps of its longest part (a world runs until all its robots end).
+    fn rejoin(&mut self) {
+        self.robots.sort_by_key(|r| r.id);
+        self.caregivers.sort_by_key(|c| c.id);
+        for rep in self.caregivers.chunk_by_mut(|a, b| a.id.rep == b.id.rep) {
+            let steps = rep.iter().map(|c| c.steps).max().unwrap_or(0);
+            rep.iter_mut().for_each(|c| c.steps = steps);
+        }
     }
 }
 
@@ -326,20 +353,34 @@ pub fn run_points(
     let jobs = jobs(setups, shard, pool.current_num_threads() as u32);
     let batches: Vec<(usize, usize, WorldResults)> = pool.install(|| {
         jobs.into_par_iter()
-            .flat_map_iter(|(point, condition, reps)| {
+            .flat_map_iter(|part| {
+                let Part {
+                    point,
+                    condition,
+                    ref reps,
+                    ..
+                } = part;
                 if setups[point].generation.is_some() {
-                    let generations =
-                        lineage::run_generations(setups, point, condition, reps, tick, finished);
+                    let generations = lineage::run_generations(
+                        setups,
+                        point,
+                        condition,
+                        reps.clone(),
+                        tick,
+                        finished,
+                    );
                     return generations
                         .into_iter()
                         .map(|(point, batch)| (point, condition, batch))
                         .collect();
                 }
-                let batch = run_batch(&setups[point], condition, reps.clone(), tick);
+                let mut world = Batch::of(setups[point].clone(), &part);
+                world.advance(u64::MAX, tick);
+                let batch = world.finish();
                 finished(Finished {
                     point,
                     condition,
-                    reps,
+                    reps: reps.clone(),
                     batch: &batch,
                 });
                 vec![(point, condition, batch)]
@@ -356,21 +397,24 @@ fn pool(threads: usize) -> Result<rayon::ThreadPool, rayon::ThreadPoolBuildError
     rayon::ThreadPoolBuilder::new().num_threads(threads).build()
 }
 
-/// The worlds of `shard` of a run on `workers` threads: (point, condition, repetitions)
-/// each, every condition's repetitions cut into batches so that every worker has about two
-/// worlds. The later generations of a scenario run in the job of their generation 0.
-fn jobs(
-    setups: &[Arc<Setup>],
-    shard: Shard,
-    workers: u32,
-) -> Vec<(usize, usize, std::ops::Range<u32>)> {
-    (shard.reps(setups).into_iter())
-        .flat_map(|(p, c, reps)| {
-            let batch = (reps.len() as u32)
-                .div_ceil(workers * 2)
-                .clamp(1, MAX_BATCH);
-            let end = reps.end;
-            (reps.step_by(batch as usize)).map(move |start| (p, c, start..(start + batch).min(end)))
+/// The worlds of `shard` of a run on `workers` threads, one per part: every condition's
+/// whole repetitions cut into batches so that every worker has about two worlds; a part of
+/// a repetition's caregivers is a world of its own. The later generations of a scenario run
+/// in the job of their generation 0.
+fn jobs(setups: &[Arc<Setup>], shard: Shard, workers: u32) -> Vec<Part> {
+    (shard.parts(setups).into_iter())
+        .flat_map(|part| {
+            let step = match part.caregivers {
+                Some(_) => 1,
+                None => (part.reps.len() as u32)
+                    .div_ceil(workers * 2)
+                    .clamp(1, MAX_BATCH),
+            };
+            let end = part.reps.end;
+            (part.reps.clone().step_by(step as usize)).map(move |start| Part {
+                reps: start..(start + step).min(end),
+                ..part.clone()
+            })
         })
         .collect()
 }

@@ -1,14 +1,18 @@
-//! Sharing a run among processes: shard I of N plays one N-th of the repetitions, and the
-//! shards' results join into the whole run's.
+//! Sharing a run among processes: shard I of N plays one N-th of the run, and the shards'
+//! results join into the whole run's.
 //!
 //! A run's repetitions, listed point by point, condition by condition, repetition by
 //! repetition (the later generations of a scenario go with their generation 0), are cut into
-//! N runs of consecutive repetitions, as equal as whole repetitions allow. Every repetition's
-//! random streams come from its own indexes, so a shard's repetitions are the bytes the whole
-//! run would have made of them.
+//! N runs of consecutive repetitions, as equal as whole repetitions allow. A run with fewer
+//! repetitions than shards (one world of 10^6 robots on 8 processes) is cut within its
+//! repetitions instead, at caregivers: its caregivers, listed repetition by repetition, are
+//! cut into N runs of consecutive caregivers, each with the robots it attends, where no
+//! robot meets a caregiver, a robot or an object of another caregiver's (see [`why_uncut`]).
+//! Every robot's and caregiver's random streams come from its own indexes, so a shard's
+//! share is the bytes the whole run would have made of it.
 
 use super::WorldResults;
-use crate::scenario::Setup;
+use crate::scenario::{Pairing, Setup, TableScope};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::ops::Range;
@@ -40,6 +44,72 @@ impl TryFrom<ShardFields> for Shard {
     }
 }
 
+/// What one world plays: repetitions of one point and condition, each with all its
+/// caregivers or, where a repetition is cut among shards, a run of them with their robots.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct Part {
+    /// Index of the sweep point.
+    pub point: usize,
+    /// Index of the condition.
+    pub condition: usize,
+    /// The repetitions (one only where `caregivers` is given).
+    pub reps: Range<u32>,
+    /// The caregivers of the repetition it holds, with the robots they attend, where it
+    /// holds only some (`None`: all of them).
+    pub caregivers: Option<Range<u32>>,
+}
+
+impl Part {
+    /// Repetitions `reps` of `point` and `condition`, with all their caregivers.
+    pub fn whole(point: usize, condition: usize, reps: Range<u32>) -> Self {
+        Self {
+            point,
+            condition,
+            reps,
+            caregivers: None,
+        }
+    }
+
+    /// The caregivers of each repetition it holds, among those of `setup` (its point's).
+    pub fn carers(&self, setup: &Setup) -> Range<u32> {
+        (self.caregivers.clone()).unwrap_or(0..setup.population.caregivers)
+    }
+
+    /// Robots in all its repetitions, `setup` being its point's.
+    pub fn robots(&self, setup: &Setup) -> u64 {
+        let per_rep = match &self.caregivers {
+            None => u64::from(setup.population.robots),
+            Some(carers) => setup.wards_of(carers.clone()).count() as u64,
+        };
+        per_rep.saturating_mul(self.reps.len() as u64)
+    }
+
+    /// Where it lies among the caregivers of its point and condition, listed repetition by
+    /// repetition (`per_rep` caregivers in each).
+    fn slots(&self, per_rep: u32) -> Range<u64> {
+        let at = |rep: u32, carer: u32| u64::from(rep) * u64::from(per_rep) + u64::from(carer);
+        match &self.caregivers {
+            None => at(self.reps.start, 0)..at(self.reps.end, 0),
+            Some(carers) => at(self.reps.start, carers.start)..at(self.reps.start, carers.end),
+        }
+    }
+}
+
+impl fmt::Display for Part {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match (self.reps.len(), &self.caregivers) {
+            (1, None) => write!(f, "repetition {}", self.reps.start),
+            (_, None) => write!(f, "repetitions {}", fmt_range(&self.reps)),
+            (_, Some(carers)) => write!(
+                f,
+                "repetition {}, caregivers {}",
+                self.reps.start,
+                fmt_range(carers)
+            ),
+        }
+    }
+}
+
 /// Why a shard cannot be had.
 #[derive(Clone, Debug, PartialEq, Eq, Error)]
 pub enum ShardError {
@@ -54,9 +124,9 @@ pub enum ShardError {
         /// N.
         count: u32,
     },
-    /// There are fewer repetitions than shards.
+    /// There are fewer caregivers in the whole run than shards.
     #[error(
-        "--shard {index}/{count}: the run has {units} repetition{} in all (points x conditions x reps), fewer than {count} shards",
+        "--shard {index}/{count}: the run has {units} repetition{} in all (points x conditions x reps) and {caregivers} caregivers in them, fewer than {count} shards",
         if *units == 1 { "" } else { "s" }
     )]
     TooMany {
@@ -66,6 +136,24 @@ pub enum ShardError {
         count: u32,
         /// Repetitions in the run.
         units: u64,
+        /// Caregivers in all its repetitions.
+        caregivers: u64,
+    },
+    /// There are fewer repetitions than shards, and they cannot be cut at caregivers.
+    #[error(
+        "--shard {index}/{count}: the run has {units} repetition{} in all (points x conditions x reps), fewer than {count} shards, and {} cannot be cut at caregivers: {why}",
+        if *units == 1 { "" } else { "s" },
+        if *units == 1 { "it" } else { "they" }
+    )]
+    Uncut {
+        /// I.
+        index: u32,
+        /// N.
+        count: u32,
+        /// Repetitions in the run.
+        units: u64,
+        /// Why its repetitions cannot be cut.
+        why: &'static str,
     },
 }
 
@@ -96,26 +184,55 @@ impl Shard {
         self.count == 1
     }
 
-    /// The shard refused where the run of `setups` has fewer repetitions than shards, so
-    /// that every shard has some.
+    /// The shard refused where the run of `setups` cannot give every shard a share: fewer
+    /// repetitions than shards, and repetitions that cannot be cut or too few caregivers.
     pub fn fitting(self, setups: &[Arc<Setup>]) -> Result<Self, ShardError> {
         let units = units(setups);
-        if units < u64::from(self.count) {
-            return Err(ShardError::TooMany {
-                index: self.index,
-                count: self.count,
+        if units >= u64::from(self.count) {
+            return Ok(self);
+        }
+        let (index, count) = (self.index, self.count);
+        if let Some(why) = firsts(setups).find_map(|(_, s)| why_uncut(s)) {
+            return Err(ShardError::Uncut {
+                index,
+                count,
                 units,
+                why,
+            });
+        }
+        let caregivers = caregiver_units(setups);
+        if caregivers < u64::from(count) {
+            return Err(ShardError::TooMany {
+                index,
+                count,
+                units,
+                caregivers,
             });
         }
         Ok(self)
     }
 
-    /// The repetitions this shard plays of each generation-0 point and condition of
-    /// `setups`: (point, condition, repetitions), none empty, in the run's order.
-    pub fn reps(self, setups: &[Arc<Setup>]) -> Vec<(usize, usize, Range<u32>)> {
-        let total = u128::from(units(setups));
-        let cut = |i: u32| (u128::from(i) * total / u128::from(self.count)) as u64;
-        let (from, to) = (cut(self.index - 1), cut(self.index));
+    /// What this shard plays of each generation-0 point and condition of `setups`, in the
+    /// run's order: whole repetitions where the run has at least as many as shards, runs of
+    /// caregivers otherwise (see the module's documentation).
+    pub fn parts(self, setups: &[Arc<Setup>]) -> Vec<Part> {
+        let cut_reps = units(setups) >= u64::from(self.count)
+            || firsts(setups).any(|(_, s)| why_uncut(s).is_some());
+        if cut_reps {
+            self.by_reps(setups)
+        } else {
+            self.by_caregivers(setups)
+        }
+    }
+
+    /// The share `[from, to)` of `total` things, for this shard.
+    fn share(self, total: u64) -> (u64, u64) {
+        let cut = |i: u32| (u128::from(i) * u128::from(total) / u128::from(self.count)) as u64;
+        (cut(self.index - 1), cut(self.index))
+    }
+
+    fn by_reps(self, setups: &[Arc<Setup>]) -> Vec<Part> {
+        let (from, to) = self.share(units(setups));
         let mut out = Vec::new();
         let mut offset = 0u64;
         for (p, setup) in firsts(setups) {
@@ -126,7 +243,8 @@ impl Shard {
                     to.clamp(offset, offset + reps),
                 );
                 if start < end {
-                    out.push((p, c, (start - offset) as u32..(end - offset) as u32));
+                    let reps = (start - offset) as u32..(end - offset) as u32;
+                    out.push(Part::whole(p, c, reps));
                 }
                 offset += reps;
             }
@@ -134,15 +252,56 @@ impl Shard {
         out
     }
 
-    /// The repetitions this shard plays of every point and condition of `setups`, a later
-    /// generation's being its generation 0's.
-    pub fn reps_of_every_point(self, setups: &[Arc<Setup>]) -> Vec<(usize, usize, Range<u32>)> {
-        let mut out = Vec::new();
-        for (p, c, reps) in self.reps(setups) {
-            let count = setups[p].generation.map_or(1, |g| g.count) as usize;
-            out.extend((p..p + count).map(|point| (point, c, reps.clone())));
+    fn by_caregivers(self, setups: &[Arc<Setup>]) -> Vec<Part> {
+        let (from, to) = self.share(caregiver_units(setups));
+        let mut out: Vec<Part> = Vec::new();
+        let mut offset = 0u64;
+        for (p, setup) in firsts(setups) {
+            let per_rep = setup.population.caregivers;
+            for c in 0..setup.conditions.len() {
+                for rep in 0..setup.reps {
+                    let end = offset + u64::from(per_rep);
+                    let (start, stop) = (from.clamp(offset, end), to.clamp(offset, end));
+                    if start < stop {
+                        let carers = (start - offset) as u32..(stop - offset) as u32;
+                        let whole = carers.len() as u32 == per_rep;
+                        match out.last_mut() {
+                            Some(last)
+                                if whole
+                                    && last.caregivers.is_none()
+                                    && (last.point, last.condition, last.reps.end)
+                                        == (p, c, rep) =>
+                            {
+                                last.reps.end += 1;
+                            }
+                            _ => out.push(Part {
+                                point: p,
+                                condition: c,
+                                reps: rep..rep + 1,
+                                caregivers: (!whole).then_some(carers),
+                            }),
+                        }
+                    }
+                    offset = end;
+                }
+            }
         }
-        out.sort_by_key(|(p, c, reps)| (*p, *c, reps.start));
+        out
+    }
+
+    /// What this shard plays of every point and condition of `setups`, a later generation's
+    /// being its generation 0's, sorted by point, condition and first repetition.
+    pub fn parts_of_every_point(self, setups: &[Arc<Setup>]) -> Vec<Part> {
+        let mut out = Vec::new();
+        for part in self.parts(setups) {
+            let count = setups[part.point].generation.map_or(1, |g| g.count) as usize;
+            let first = part.point;
+            out.extend((first..first + count).map(|point| Part {
+                point,
+                ..part.clone()
+            }));
+        }
+        out.sort_by_key(order_key);
         out
     }
 }
@@ -164,6 +323,28 @@ impl FromStr for Shard {
     }
 }
 
+/// Why the repetitions of `setup` cannot be cut at caregivers, where something in them crosses
+/// from one caregiver's robots to another's; `None` where each caregiver with its robots is a
+/// world of its own.
+pub fn why_uncut(setup: &Setup) -> Option<&'static str> {
+    let population = &setup.population;
+    if setup.generation.is_some() {
+        Some("its generations' robots are taught by the robots of a whole earlier repetition")
+    } else if matches!(population.pairing, Pairing::Reshuffle { .. }) {
+        Some("its robots are dealt anew among all the caregivers of their repetition (Reshuffle)")
+    } else if population.table == TableScope::Shared && population.in_use_steps > 0 {
+        Some("its robots contend for the objects of one shared table (in_use_steps)")
+    } else {
+        None
+    }
+}
+
+/// The key worlds are sorted by: point, condition, first repetition, first caregiver.
+fn order_key(part: &Part) -> (usize, usize, u32, u32) {
+    let first = part.caregivers.as_ref().map_or(0, |c| c.start);
+    (part.point, part.condition, part.reps.start, first)
+}
+
 /// The generation-0 points of `setups` (the points that are not a later generation).
 fn firsts(setups: &[Arc<Setup>]) -> impl Iterator<Item = (usize, &Arc<Setup>)> {
     (setups.iter().enumerate()).filter(|(_, s)| s.generation.is_none_or(|g| g.index == 0))
@@ -173,6 +354,15 @@ fn firsts(setups: &[Arc<Setup>]) -> impl Iterator<Item = (usize, &Arc<Setup>)> {
 fn units(setups: &[Arc<Setup>]) -> u64 {
     firsts(setups)
         .map(|(_, s)| u64::from(s.reps) * s.conditions.len() as u64)
+        .sum()
+}
+
+/// Caregivers in every repetition of every generation-0 point and condition of `setups`.
+fn caregiver_units(setups: &[Arc<Setup>]) -> u64 {
+    firsts(setups)
+        .map(|(_, s)| {
+            u64::from(s.reps) * s.conditions.len() as u64 * u64::from(s.population.caregivers)
+        })
         .sum()
 }
 
@@ -187,10 +377,9 @@ pub enum JoinError {
         /// The condition.
         condition: usize,
     },
-    /// Repetitions missing or given twice.
+    /// Repetitions, or caregivers of a repetition, missing or given twice.
     #[error(
-        "point {point}, condition {condition}: repetitions {} are {}",
-        fmt_range(.reps),
+        "point {point}, condition {condition}: {what} {}",
         if *.twice { "given twice" } else { "missing" }
     )]
     Coverage {
@@ -198,68 +387,102 @@ pub enum JoinError {
         point: usize,
         /// The condition.
         condition: usize,
-        /// The repetitions.
-        reps: Range<u32>,
+        /// The repetitions, or the caregivers of one, with "are" or "is".
+        what: String,
         /// Given twice rather than missing.
         twice: bool,
     },
 }
 
-fn fmt_range(reps: &Range<u32>) -> String {
-    if reps.len() == 1 {
-        reps.start.to_string()
+fn fmt_range(range: &Range<u32>) -> String {
+    if range.len() == 1 {
+        range.start.to_string()
     } else {
-        format!("{} to {}", reps.start, reps.end - 1)
+        format!("{} to {}", range.start, range.end - 1)
     }
 }
 
-/// A world's results with where they belong: (point, condition, repetitions, results).
-pub type PlacedWorld = (usize, usize, Range<u32>, WorldResults);
+/// The caregivers `slots` of a point and condition (`per_rep` per repetition) in words, with
+/// the verb: "repetitions 2 to 3 are", "repetition 0, caregivers 5 to 9 are".
+fn fmt_slots(slots: Range<u64>, per_rep: u32) -> String {
+    let per = u64::from(per_rep.max(1));
+    let (first, last) = (slots.start / per, (slots.end - 1) / per);
+    if slots.start.is_multiple_of(per) && slots.end.is_multiple_of(per) {
+        let reps = first as u32..last as u32 + 1;
+        let noun = if reps.len() == 1 {
+            "repetition"
+        } else {
+            "repetitions"
+        };
+        let verb = if reps.len() == 1 { "is" } else { "are" };
+        return format!("{noun} {} {verb}", fmt_range(&reps));
+    }
+    let carers = |rep: u64, range: Range<u64>| {
+        let within = (range.start - rep * per) as u32..(range.end - rep * per) as u32;
+        let verb = if within.len() == 1 { "is" } else { "are" };
+        format!("repetition {rep}, caregivers {} {verb}", fmt_range(&within))
+    };
+    match first == last {
+        true => carers(first, slots),
+        false => carers(first, slots.start..(first + 1) * per),
+    }
+}
 
-/// The results of `shard` of a run of `setups` as one world per point and condition it
-/// played, from the results [`super::run_points`] gave for it.
+/// A world's results with what it played.
+pub type PlacedWorld = (Part, WorldResults);
+
+/// The results of `shard` of a run of `setups` as one world per part it played, from the
+/// results [`super::run_points`] gave for it.
 pub fn worlds_of(
     shard: Shard,
     setups: &[Arc<Setup>],
     mut results: Vec<Vec<WorldResults>>,
 ) -> Vec<PlacedWorld> {
-    (shard.reps_of_every_point(setups).into_iter())
-        .map(|(p, c, reps)| (p, c, reps, std::mem::take(&mut results[p][c])))
+    (shard.parts_of_every_point(setups).into_iter())
+        .map(|part| {
+            let results = results[part.point][part.condition].take_reps(part.reps.end);
+            (part, results)
+        })
         .collect()
 }
 
-/// Sorts the worlds of a run of `setups` by point, condition and first repetition, and
-/// refuses them unless they hold every repetition of every point and condition once.
+/// Sorts the worlds of a run of `setups` by point, condition, first repetition and first
+/// caregiver, and refuses them unless they hold every caregiver of every repetition of every
+/// point and condition once.
 pub fn order(setups: &[Arc<Setup>], worlds: &mut [PlacedWorld]) -> Result<(), JoinError> {
-    worlds.sort_by_key(|(p, c, reps, _)| (*p, *c, reps.start));
-    let mut next: Vec<Vec<u32>> = setups.iter().map(|s| vec![0; s.conditions.len()]).collect();
-    for (point, condition, reps, _) in worlds.iter() {
-        let (point, condition, reps) = (*point, *condition, reps.clone());
+    worlds.sort_by_key(|(part, _)| order_key(part));
+    let mut next: Vec<Vec<u64>> = setups.iter().map(|s| vec![0; s.conditions.len()]).collect();
+    for (part, _) in worlds.iter() {
+        let (point, condition) = (part.point, part.condition);
         let Some(at) = next.get_mut(point).and_then(|p| p.get_mut(condition)) else {
             return Err(JoinError::Unknown { point, condition });
         };
-        if reps.start != *at {
-            let twice = reps.start < *at;
-            let reps = if twice {
-                reps.start..reps.end.min(*at)
+        let per_rep = setups[point].population.caregivers;
+        let slots = part.slots(per_rep);
+        if slots.start != *at {
+            let twice = slots.start < *at;
+            let gap = if twice {
+                slots.start..slots.end.min(*at)
             } else {
-                *at..reps.start
+                *at..slots.start
             };
             return Err(JoinError::Coverage {
                 point,
                 condition,
-                reps,
+                what: fmt_slots(gap, per_rep),
                 twice,
             });
         }
-        *at = reps.end;
+        *at = slots.end;
     }
     for (point, (setup, next)) in setups.iter().zip(&next).enumerate() {
-        if let Some((condition, &at)) = next.iter().enumerate().find(|(_, at)| **at < setup.reps) {
+        let per_rep = setup.population.caregivers;
+        let end = u64::from(setup.reps) * u64::from(per_rep);
+        if let Some((condition, &at)) = next.iter().enumerate().find(|(_, at)| **at < end) {
             return Err(JoinError::Coverage {
                 point,
                 condition,
-                reps: at..setup.reps,
+                what: fmt_slots(at..end, per_rep),
                 twice: false,
             });
         }
@@ -268,8 +491,9 @@ pub fn order(setups: &[Arc<Setup>], worlds: &mut [PlacedWorld]) -> Result<(), Jo
 }
 
 /// The results of a whole run of `setups`, per point then per condition in (rep, index) order,
-/// from the worlds of its shards, each as (point, condition, repetitions, results), in any
-/// order; refused unless they hold every repetition once.
+/// from the worlds of its shards, in any order; refused unless they hold every caregiver of
+/// every repetition once. The caregivers of a repetition cut among shards are given the steps
+/// of the longest of its worlds, as its one world would have run.
 pub fn join(
     setups: &[Arc<Setup>],
     mut worlds: Vec<PlacedWorld>,
@@ -279,8 +503,13 @@ pub fn join(
         .iter()
         .map(|s| vec![WorldResults::default(); s.conditions.len()])
         .collect();
-    for (point, condition, _, results) in worlds {
-        out[point][condition].extend(results);
+    let mut cut = false;
+    for (part, results) in worlds {
+        cut |= part.caregivers.is_some();
+        out[part.point][part.condition].extend(results);
+    }
+    if cut {
+        out.iter_mut().flatten().for_each(WorldResults::rejoin);
     }
     Ok(out)
 }
@@ -288,11 +517,17 @@ pub fn join(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::experiment::{CaregiverResult, RobotResult};
+    use crate::world::{CaregiverId, RobotId};
     use proptest::prelude::*;
 
+    fn loaded(file: &str) -> Setup {
+        crate::scenario::load(std::path::Path::new(file)).expect("a bundled scenario")
+    }
+
+    /// Points of `reps` repetitions each of the paper's vocabulary scenario (one caregiver).
     fn setups(reps: &[u32]) -> Vec<Arc<Setup>> {
-        let setup = crate::scenario::load(std::path::Path::new("scenarios/paper_vocabulary.ron"))
-            .expect("a bundled scenario");
+        let setup = loaded("scenarios/paper_vocabulary.ron");
         reps.iter()
             .map(|&reps| {
                 Arc::new(Setup {
@@ -301,6 +536,30 @@ mod tests {
                 })
             })
             .collect()
+    }
+
+    /// Points of `reps` repetitions each of a population of `robots` robots and `caregivers`
+    /// caregivers.
+    fn populations(reps: &[u32], robots: u32, caregivers: u32) -> Vec<Arc<Setup>> {
+        let mut setup = loaded("scenarios/population_100k.ron");
+        (setup.population.robots, setup.population.caregivers) = (robots, caregivers);
+        reps.iter()
+            .map(|&reps| {
+                Arc::new(Setup {
+                    reps,
+                    ..setup.clone()
+                })
+            })
+            .collect()
+    }
+
+    fn cut(point: usize, rep: u32, caregivers: Range<u32>) -> Part {
+        Part {
+            point,
+            condition: 0,
+            reps: rep..rep + 1,
+            caregivers: Some(caregivers),
+        }
     }
 
     #[test]
@@ -333,15 +592,54 @@ mod tests {
     fn a_shard_gets_consecutive_repetitions_across_points_and_conditions() {
         // Two points of 3 repetitions and two conditions each: 12 repetitions, 3 shards of 4.
         let setups = setups(&[3, 3]);
-        let shard = |i| Shard::new(i, 3).unwrap().reps(&setups);
-        assert_eq!(shard(1), vec![(0, 0, 0..3), (0, 1, 0..1)]);
-        assert_eq!(shard(2), vec![(0, 1, 1..3), (1, 0, 0..2)]);
-        assert_eq!(shard(3), vec![(1, 0, 2..3), (1, 1, 0..3)]);
-        assert_eq!(Shard::WHOLE.reps(&setups).len(), 4);
+        let shard = |i| Shard::new(i, 3).unwrap().parts(&setups);
+        assert_eq!(
+            shard(1),
+            vec![Part::whole(0, 0, 0..3), Part::whole(0, 1, 0..1)]
+        );
+        assert_eq!(
+            shard(2),
+            vec![Part::whole(0, 1, 1..3), Part::whole(1, 0, 0..2)]
+        );
+        assert_eq!(
+            shard(3),
+            vec![Part::whole(1, 0, 2..3), Part::whole(1, 1, 0..3)]
+        );
+        assert_eq!(Shard::WHOLE.parts(&setups).len(), 4);
     }
 
     #[test]
-    fn more_shards_than_repetitions_are_refused() {
+    fn fewer_repetitions_than_shards_are_cut_at_caregivers() {
+        let one = populations(&[1], 100, 10);
+        let shard = |setups: &[Arc<Setup>], i, n| Shard::new(i, n).unwrap().parts(setups);
+        let cuts: Vec<Vec<Part>> = (1..=4).map(|i| shard(&one, i, 4)).collect();
+        assert_eq!(
+            cuts,
+            [
+                vec![cut(0, 0, 0..2)],
+                vec![cut(0, 0, 2..5)],
+                vec![cut(0, 0, 5..7)],
+                vec![cut(0, 0, 7..10)]
+            ]
+        );
+        // Two repetitions of 10 caregivers on 3 shards: 20 caregivers, cut at 6 and 13.
+        let two = populations(&[2], 100, 10);
+        assert_eq!(shard(&two, 1, 3), [cut(0, 0, 0..6)]);
+        assert_eq!(shard(&two, 2, 3), [cut(0, 0, 6..10), cut(0, 1, 0..3)]);
+        assert_eq!(shard(&two, 3, 3), [cut(0, 1, 3..10)]);
+        // A part holds the robots its caregivers attend: 10 each here.
+        assert_eq!(cut(0, 0, 2..5).robots(&one[0]), 30);
+        assert_eq!(
+            cut(0, 0, 2..5).to_string(),
+            "repetition 0, caregivers 2 to 4"
+        );
+        // Three repetitions on two shards are cut at repetitions, as ever.
+        let three = populations(&[3], 100, 10);
+        assert_eq!(shard(&three, 2, 2), [Part::whole(0, 0, 1..3)]);
+    }
+
+    #[test]
+    fn more_shards_than_caregivers_or_uncuttable_runs_are_refused() {
         let setups = setups(&[1]);
         assert!(Shard::new(2, 2).unwrap().fitting(&setups).is_ok());
         assert_eq!(
@@ -349,31 +647,67 @@ mod tests {
             Err(ShardError::TooMany {
                 index: 1,
                 count: 3,
-                units: 2
+                units: 2,
+                caregivers: 2
             })
+        );
+        let mut redealt = (*populations(&[1], 100, 10)[0]).clone();
+        redealt.population.pairing = Pairing::Reshuffle { every: 10 };
+        let refused = Shard::new(1, 2).unwrap().fitting(&[Arc::new(redealt)]);
+        assert!(
+            matches!(refused, Err(ShardError::Uncut { units: 1, why, .. }) if why.contains("Reshuffle")),
+            "{refused:?}"
+        );
+        let mut contested = (*populations(&[1], 100, 10)[0]).clone();
+        contested.population.in_use_steps = 3;
+        let refused = Shard::new(1, 2).unwrap().fitting(&[Arc::new(contested)]);
+        assert!(
+            matches!(refused, Err(ShardError::Uncut { .. })),
+            "{refused:?}"
         );
     }
 
-    fn results(reps: Range<u32>) -> WorldResults {
-        WorldResults {
-            caregivers: reps
-                .map(|rep| crate::experiment::CaregiverResult {
-                    id: crate::world::CaregiverId { rep, index: 0 },
+    /// The results of `part` of `setup`: a robot with no steps for each robot it holds, a
+    /// caregiver for each caregiver, whose steps are `steps`.
+    fn results(setup: &Setup, part: &Part, steps: u32) -> WorldResults {
+        let carers = part.carers(setup);
+        let mut out = WorldResults::default();
+        for rep in part.reps.clone() {
+            out.caregivers
+                .extend(carers.clone().map(|index| CaregiverResult {
+                    id: CaregiverId { rep, index },
                     served: 0,
                     peak: 0,
                     from_memory: 0,
                     misled: 0,
-                    steps: 0,
-                })
-                .collect(),
-            ..WorldResults::default()
+                    steps,
+                }));
+            out.robots
+                .extend(setup.wards_of(carers.clone()).map(|index| RobotResult {
+                    id: RobotId { rep, index },
+                    steps: Vec::new(),
+                    nouns: 0,
+                    verbs: 0,
+                    waits: 0,
+                    words: Vec::new(),
+                    acquired: Vec::new(),
+                    table: None,
+                    verb_model: None,
+                    lineage: None,
+                    teacher: None,
+                }));
         }
+        out
     }
 
     #[test]
     fn joining_refuses_gaps_and_repeats() {
         let setups = setups(&[4]);
-        let world = |c, reps: Range<u32>| (0, c, reps.clone(), results(reps));
+        let world = |c, reps: Range<u32>| {
+            let part = Part::whole(0, c, reps);
+            let results = results(&setups[0], &part, 0);
+            (part, results)
+        };
         let whole = vec![world(1, 0..4), world(0, 2..4), world(0, 0..2)];
         let joined = join(&setups, whole).unwrap();
         let reps: Vec<u32> = joined[0][0].caregivers.iter().map(|c| c.id.rep).collect();
@@ -384,19 +718,19 @@ mod tests {
             Err(JoinError::Coverage {
                 point: 0,
                 condition: 0,
-                reps: 1..2,
+                what: "repetition 1 is".into(),
                 twice: false
             })
         );
         let twice = vec![world(1, 0..4), world(0, 0..3), world(0, 2..4)];
         assert_eq!(
             join(&setups, twice).unwrap_err().to_string(),
-            "point 0, condition 0: repetitions 2 are given twice"
+            "point 0, condition 0: repetition 2 is given twice"
         );
-        let short = vec![world(1, 0..4), world(0, 0..3)];
+        let short = vec![world(1, 0..4), world(0, 0..2)];
         assert_eq!(
             join(&setups, short).unwrap_err().to_string(),
-            "point 0, condition 0: repetitions 3 are missing"
+            "point 0, condition 0: repetitions 2 to 3 are missing"
         );
         let unknown = vec![world(2, 0..4)];
         assert!(matches!(
@@ -405,28 +739,82 @@ mod tests {
         ));
     }
 
+    #[test]
+    fn joining_refuses_missing_and_repeated_caregivers() {
+        let setups = populations(&[1], 100, 10);
+        let world = |caregivers: Range<u32>| {
+            let part = cut(0, 0, caregivers);
+            let results = results(&setups[0], &part, 0);
+            (part, results)
+        };
+        let gap = vec![world(0..4), world(5..10)];
+        assert_eq!(
+            join(&setups, gap).unwrap_err().to_string(),
+            "point 0, condition 0: repetition 0, caregivers 4 is missing"
+        );
+        let twice = vec![world(0..4), world(2..10)];
+        assert_eq!(
+            join(&setups, twice).unwrap_err().to_string(),
+            "point 0, condition 0: repetition 0, caregivers 2 to 3 are given twice"
+        );
+        let short = vec![world(0..4)];
+        assert_eq!(
+            join(&setups, short).unwrap_err().to_string(),
+            "point 0, condition 0: repetition 0, caregivers 4 to 9 are missing"
+        );
+    }
+
+    #[test]
+    fn a_cut_repetition_joins_with_the_steps_of_its_longest_part() {
+        let setups = populations(&[1], 100, 10);
+        let (a, b) = (cut(0, 0, 0..4), cut(0, 0, 4..10));
+        let worlds = vec![
+            (b.clone(), results(&setups[0], &b, 7)),
+            (a.clone(), results(&setups[0], &a, 9)),
+        ];
+        let joined = join(&setups, worlds).unwrap();
+        let steps: Vec<u32> = joined[0][0].caregivers.iter().map(|c| c.steps).collect();
+        assert_eq!(steps, [9; 10]);
+    }
+
     proptest! {
         #[test]
-        fn the_shards_of_a_run_play_each_repetition_once(
-            reps in proptest::collection::vec(1u32..40, 1..4),
-            count in 1u32..12,
+        fn the_shards_of_a_run_play_each_robot_once(
+            reps in proptest::collection::vec(1u32..6, 1..4),
+            caregivers in 1u32..12,
+            per_caregiver in 1u32..4,
+            count in 1u32..40,
         ) {
-            let setups = setups(&reps);
+            let setups = populations(&reps, caregivers * per_caregiver + 1, caregivers);
             prop_assume!(Shard::new(1, count).unwrap().fitting(&setups).is_ok());
-            let mut all: Vec<(usize, usize, Range<u32>, WorldResults)> = Vec::new();
+            let by_caregivers = u64::from(count) > units(&setups);
+            let mut all: Vec<PlacedWorld> = Vec::new();
             let mut sizes = Vec::new();
             for i in 1..=count {
-                let mine = Shard::new(i, count).unwrap().reps(&setups);
+                let mine = Shard::new(i, count).unwrap().parts(&setups);
                 prop_assert!(!mine.is_empty());
-                sizes.push(mine.iter().map(|(_, _, r)| r.len()).sum::<usize>());
-                all.extend(mine.into_iter().map(|(p, c, r)| (p, c, r.clone(), results(r))));
+                let size = |p: &Part| match by_caregivers {
+                    true => p.reps.len() * p.carers(&setups[p.point]).len(),
+                    false => p.reps.len(),
+                };
+                sizes.push(mine.iter().map(size).sum::<usize>());
+                for part in mine {
+                    let results = results(&setups[part.point], &part, 0);
+                    all.push((part, results));
+                }
             }
             prop_assert!(sizes.iter().max().unwrap() - sizes.iter().min().unwrap() <= 1);
             let joined = join(&setups, all).unwrap();
             for (point, conditions) in joined.iter().enumerate() {
+                let population = &setups[point].population;
+                let robots: Vec<RobotId> = (0..reps[point])
+                    .flat_map(|rep| (0..population.robots).map(move |index| RobotId { rep, index }))
+                    .collect();
                 for condition in conditions {
-                    let played: Vec<u32> = condition.caregivers.iter().map(|c| c.id.rep).collect();
-                    prop_assert_eq!(played, (0..reps[point]).collect::<Vec<_>>());
+                    let played: Vec<RobotId> = condition.robots.iter().map(|r| r.id).collect();
+                    prop_assert_eq!(&played, &robots);
+                    let carers = condition.caregivers.len() as u32;
+                    prop_assert_eq!(carers, reps[point] * population.caregivers);
                 }
             }
         }

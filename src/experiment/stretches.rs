@@ -5,7 +5,7 @@
 //! stretch begins; a world that has ended keeps its results. Worlds run the same steps as in
 //! [`super::run_points`], so the results are the same bytes.
 
-use super::{Batch, Finished, Shard, WorldResults, gather, jobs, pool};
+use super::{Batch, Finished, Part, Shard, WorldResults, gather, jobs, pool};
 use crate::scenario::Setup;
 use crate::world::{RestoreError, WorldState, WorldView};
 use rayon::prelude::*;
@@ -23,8 +23,8 @@ pub enum Progress {
     Done(WorldResults),
 }
 
-/// One world of an experiment: which point and condition it plays, its repetitions, and
-/// where it stands.
+/// One world of an experiment: which point and condition it plays, its repetitions (and
+/// caregivers, where it holds some of a repetition's only), and where it stands.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct JobState {
     /// Index of the sweep point.
@@ -33,8 +33,22 @@ pub struct JobState {
     pub condition: usize,
     /// Its repetitions.
     pub reps: Range<u32>,
+    /// The caregivers of its repetition, where it holds some only (see [`Part`]).
+    pub caregivers: Option<Range<u32>>,
     /// Its state or its results.
     pub progress: Progress,
+}
+
+impl JobState {
+    /// What the world plays.
+    pub fn part(&self) -> Part {
+        Part {
+            point: self.point,
+            condition: self.condition,
+            reps: self.reps.clone(),
+            caregivers: self.caregivers.clone(),
+        }
+    }
 }
 
 /// An experiment between two stretches: every world, in the order the run deals them out.
@@ -62,7 +76,21 @@ pub struct JobView<'a> {
     pub point: usize,
     pub condition: usize,
     pub reps: Range<u32>,
+    pub caregivers: Option<Range<u32>>,
     pub progress: ProgressView<'a>,
+}
+
+impl<'a> JobView<'a> {
+    /// The world that plays `part`, where it stands.
+    pub fn new(part: &Part, progress: ProgressView<'a>) -> Self {
+        Self {
+            point: part.point,
+            condition: part.condition,
+            reps: part.reps.clone(),
+            caregivers: part.caregivers.clone(),
+            progress,
+        }
+    }
 }
 
 /// Where one world stands, borrowed: serializes as a [`Progress`].
@@ -82,6 +110,7 @@ impl StateView<'_> {
                 point: job.point,
                 condition: job.condition,
                 reps: job.reps,
+                caregivers: job.caregivers,
                 progress: match job.progress {
                     ProgressView::Running(world) => Progress::Running(world.to_state()),
                     ProgressView::Done(results) => Progress::Done(results.clone()),
@@ -151,7 +180,7 @@ pub fn run_in_stretches<E: std::error::Error + 'static>(
     finished: &(dyn Fn(Finished) + Sync),
 ) -> Result<Vec<Vec<WorldResults>>, StretchError<E>> {
     let pool = pool(threads)?;
-    let mut plan: Vec<(usize, usize, Range<u32>)>;
+    let mut plan: Vec<Part>;
     let mut worlds: Vec<Job>;
     let mut step;
     match from {
@@ -159,9 +188,7 @@ pub fn run_in_stretches<E: std::error::Error + 'static>(
             plan = jobs(setups, shard, pool.current_num_threads() as u32);
             worlds = pool.install(|| {
                 (plan.par_iter())
-                    .map(|(p, c, reps)| {
-                        Job::Running(Box::new(Batch::new(setups[*p].clone(), *c, reps.clone())))
-                    })
+                    .map(|part| Job::Running(Box::new(Batch::of(setups[part.point].clone(), part))))
                     .collect()
             });
             step = 0;
@@ -179,7 +206,7 @@ pub fn run_in_stretches<E: std::error::Error + 'static>(
                     let source = RestoreError::NoCondition(j.condition);
                     return Err(StretchError::Restore { job, source });
                 }
-                plan.push((j.point, j.condition, j.reps.clone()));
+                plan.push(j.part());
             }
             worlds = pool
                 .install(|| {
@@ -221,11 +248,11 @@ pub fn run_in_stretches<E: std::error::Error + 'static>(
         });
         for (i, _) in ended.iter().enumerate().filter(|(_, ended)| **ended) {
             if let Job::Done(batch) = &worlds[i] {
-                let (point, condition, reps) = plan[i].clone();
+                let part = &plan[i];
                 finished(Finished {
-                    point,
-                    condition,
-                    reps,
+                    point: part.point,
+                    condition: part.condition,
+                    reps: part.reps.clone(),
                     batch,
                 });
             }
@@ -237,28 +264,22 @@ pub fn run_in_stretches<E: std::error::Error + 'static>(
     let batches = plan
         .into_iter()
         .zip(worlds)
-        .map(|((p, c, _), world)| match world {
-            Job::Done(results) => (p, c, results),
+        .map(|(part, world)| match world {
+            Job::Done(results) => (part.point, part.condition, results),
             Job::Running(_) => unreachable!("every world has ended"),
         });
     Ok(gather(setups, batches))
 }
 
 /// The experiment's state, borrowed from its worlds, taken side by side.
-fn view_of<'a>(
-    step: u64,
-    plan: &[(usize, usize, Range<u32>)],
-    worlds: &'a mut [Job],
-) -> StateView<'a> {
+fn view_of<'a>(step: u64, plan: &[Part], worlds: &'a mut [Job]) -> StateView<'a> {
     let jobs = (plan.par_iter().zip(worlds.par_iter_mut()))
-        .map(|((point, condition, reps), world)| JobView {
-            point: *point,
-            condition: *condition,
-            reps: reps.clone(),
-            progress: match world {
+        .map(|(part, world)| {
+            let progress = match world {
                 Job::Running(batch) => ProgressView::Running(Box::new(batch.view())),
                 Job::Done(results) => ProgressView::Done(results),
-            },
+            };
+            JobView::new(part, progress)
         })
         .collect();
     StateView { step, jobs }

@@ -190,6 +190,11 @@ impl Setup {
         }
     }
 
+    /// The robots that caregivers `caregivers` attend before any re-dealing, in index order.
+    pub fn wards_of(&self, caregivers: std::ops::Range<u32>) -> impl Iterator<Item = u32> + '_ {
+        (0..self.population.robots).filter(move |&r| caregivers.contains(&self.caregiver_for(r)))
+    }
+
     /// The caregiver that attends robot `robot` before any re-dealing: a caregiver group's
     /// robots are dealt to its caregivers in consecutive, even blocks (see [`attended_by`]).
     pub fn caregiver_for(&self, robot: u32) -> u32 {

@@ -20,6 +20,7 @@ use crate::verbs::VerbLearner;
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 use rayon::prelude::*;
+use std::ops::Range;
 use std::sync::Arc;
 
 /// Gives every robot's history room for the whole run, once all robots are spawned, so that
@@ -61,6 +62,14 @@ pub fn new_world(setup: Arc<Setup>, condition: usize) -> World {
 /// Spawns repetition `rep` into `world`: its objects, caregivers, robots (in blocks per
 /// caregiver, see [`Setup::caregiver_for`]) and each robot's need entities. Returns the robots.
 pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
+    let caregivers = world.resource::<Rules>().setup.population.caregivers;
+    spawn_part(world, rep, 0..caregivers)
+}
+
+/// Spawns caregivers `carers` of repetition `rep` into `world` as [`spawn_rep`] does, with
+/// the robots they attend ([`Setup::wards_of`]) and their tables, each robot and caregiver
+/// with the streams of its index in the whole repetition. Returns the robots.
+pub fn spawn_part(world: &mut World, rep: u32, carers: Range<u32>) -> Vec<Entity> {
     let rules = world.resource::<Rules>().clone();
     let setup = &rules.setup;
     let condition = &setup.conditions[rules.condition];
@@ -83,7 +92,7 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
     };
     let shared = (setup.population.table == TableScope::Shared).then(|| table(world, None));
     let presence = |caregiver: u32| setup.presence_of(rules.condition, caregiver);
-    let caregivers: Vec<Entity> = (0..setup.population.caregivers)
+    let caregivers: Vec<Entity> = (carers.clone())
         .map(|index| {
             world
                 .spawn((
@@ -114,7 +123,7 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                 .id()
         })
         .collect();
-    let ids: Vec<(Entity, CaregiverId)> = (0..)
+    let ids: Vec<(Entity, CaregiverId)> = (carers.clone())
         .zip(&caregivers)
         .map(|(index, &e)| (e, CaregiverId { rep, index }))
         .collect();
@@ -152,11 +161,15 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
     let utterable = setup.proto_words.len() + setup.objects.len();
     let all_objects = homes_where(setup, |_| true);
     // Each robot's first look through its cameras is its own computation: done in parallel.
-    let looks: Vec<Eyes> = (0..setup.population.robots)
-        .into_par_iter()
-        .map(|index| first_look(setup, condition.key, rep, index))
+    let robots: Vec<u32> = if carers == (0..setup.population.caregivers) {
+        (0..setup.population.robots).collect()
+    } else {
+        setup.wards_of(carers.clone()).collect()
+    };
+    let looks: Vec<Eyes> = (robots.par_iter())
+        .map(|&index| first_look(setup, condition.key, rep, index))
         .collect();
-    (0..setup.population.robots)
+    (robots.into_iter())
         .zip(looks)
         .map(|(index, eyes)| {
             let objects = shared.clone().unwrap_or_else(|| table(world, Some(index)));
@@ -213,7 +226,7 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
                 },
                 eyes,
                 surroundings: Surroundings(objects.into_iter().collect()),
-                cared_by: CaredBy(caregivers[setup.caregiver_for(index) as usize]),
+                cared_by: CaredBy(caregivers[(setup.caregiver_for(index) - carers.start) as usize]),
                 percept: Percept {
                     caregiver_present: false,
                     on_table: all_objects,

@@ -135,16 +135,32 @@ impl Cluster {
         job.shard = (Shard::new(self.rank as u32 + 1, self.size as u32))
             .and_then(|s| s.fitting(&setups))
             .map_err(|e| match e {
-                ShardError::TooMany { count, units, .. } => Error::Usage(format!(
-                    "{count} MPI ranks share a run's repetitions and sweep points, and this \
-                     run has {units} (points x conditions x reps); the caregiver groups of one \
-                     world are not shared among ranks yet: start at most {units} rank{}",
-                    if units == 1 { "" } else { "s" }
+                ShardError::TooMany {
+                    count, caregivers, ..
+                } => Error::Usage(format!(
+                    "{count} MPI ranks share a run's repetitions, or where it has fewer, its \
+                     caregivers, and this run has {caregivers} caregiver{} in all its \
+                     repetitions: start at most {caregivers} rank{}",
+                    plural(caregivers),
+                    plural(caregivers)
+                )),
+                ShardError::Uncut {
+                    count, units, why, ..
+                } => Error::Usage(format!(
+                    "{count} MPI ranks share a run's repetitions, and this run has {units} \
+                     (points x conditions x reps), which cannot be cut at caregivers: {why}; \
+                     start at most {units} rank{}",
+                    plural(units)
                 )),
                 e => Error::Usage(e.to_string()),
             })?;
         Ok(())
     }
+}
+
+/// "s" unless `n` is 1.
+fn plural(n: u64) -> &'static str {
+    if n == 1 { "" } else { "s" }
 }
 
 /// Worker threads for a rank, one of `on_node` on its node: the cores it may run on (those
