@@ -60,6 +60,7 @@ fn header() -> Header {
             format: Format::Bin,
             origin: None,
             shard: motorlex::experiment::Shard::WHOLE,
+            ranks: false,
         },
         step: STEP,
         log_bytes: 0,

@@ -1,6 +1,6 @@
 //! `mpirun -np K motorlex run ...` (cargo feature `mpi`): the outputs of one process for
-//! K = 1, 2, 3 (a sweep, repetitions, and one world cut at caregivers), bad input said once,
-//! and a rank that dies ends the run.
+//! K = 1, 2, 3 (a sweep, repetitions, and one world cut at caregivers), checkpoints per rank
+//! and a resume on as many ranks, bad input said once, and a rank that dies ends the run.
 //!
 //! These tests need a build with `--features mpi` and OpenMPI's `mpirun`. Without either they
 //! say on the terminal that they were skipped, and why; `.ci/run` installs OpenMPI, sets
@@ -153,12 +153,12 @@ fn bad_input_is_said_once_and_refused_by_every_rank() {
             &[
                 "run",
                 "scenarios/paper_control.ron",
-                "--checkpoint-every",
-                "10",
+                "--shard",
+                "1/2",
                 "--out",
                 s(&out),
             ],
-            "an MPI run is not checkpointed yet",
+            "--shard: an MPI run shares its repetitions among its ranks",
         ),
     ];
     for (args, says) in cases {
@@ -172,6 +172,71 @@ fn bad_input_is_said_once_and_refused_by_every_rank() {
         );
         assert!(!out.exists(), "{args:?}: nothing is written");
     }
+}
+
+#[test]
+fn each_rank_checkpoints_and_the_run_resumes_on_as_many_ranks() {
+    if !can_run("each_rank_checkpoints_and_the_run_resumes_on_as_many_ranks") {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    // One world cut at caregivers between the two ranks.
+    let scenario = dir.path().join("one_world.ron");
+    std::fs::write(&scenario, small_population("")).unwrap();
+    let scenario = s(&scenario);
+    let alone = dir.path().join("alone");
+    let run = motorlex(&["run", scenario, "--out", s(&alone)]);
+    assert_eq!(run.status.code(), Some(0), "{}", text(&run.stderr));
+    let out = dir.path().join("ranks");
+    let flags = ["--checkpoint-every", "25", "--checkpoint-keep", "all"];
+    let mut args = vec!["run", scenario, "--out", s(&out)];
+    args.extend(flags);
+    let run = ranks_run(2, &args);
+    assert_eq!(run.status.code(), Some(0), "{}", text(&run.stderr));
+    // Stopped after the checkpoints of step 50: the later ones and the outputs are gone.
+    for folder in ["checkpoint", "ranks/1/checkpoint"] {
+        for step in [25, 50, 75, 100] {
+            let path = out.join(format!("{folder}/step-{step:010}.bin"));
+            assert!(path.exists(), "{}", path.display());
+            if step > 50 {
+                std::fs::remove_file(&path).unwrap();
+            }
+        }
+    }
+    std::fs::remove_file(out.join("summary.json")).unwrap();
+    let refusals: [(Output, &str); 3] = [
+        (
+            ranks_run(3, &["resume", s(&out)]),
+            "a run of 2 MPI ranks, resumed on 3; resume it with: mpirun -np 2",
+        ),
+        (
+            motorlex(&["resume", s(&out)]),
+            "a run of 2 MPI ranks; resume it with: mpirun -np 2 motorlex resume",
+        ),
+        (
+            motorlex(&["merge", s(&out), "--out", s(&dir.path().join("merged"))]),
+            "a whole run, not a shard",
+        ),
+    ];
+    for (run, says) in refusals {
+        let stderr = text(&run.stderr);
+        assert_eq!(run.status.code(), Some(2), "{says}: {stderr}");
+        assert_eq!(stderr.matches(says).count(), 1, "said once: {stderr}");
+        assert!(!out.join("summary.json").exists());
+    }
+    let resumed = ranks_run(2, &["resume", s(&out)]);
+    let stderr = text(&resumed.stderr);
+    assert_eq!(resumed.status.code(), Some(0), "{stderr}");
+    assert_eq!(stderr.matches("resuming").count(), 1, "{stderr}");
+    assert!(stderr.contains("from step 50"), "{stderr}");
+    let (mut expected, mut got) = (outputs(&alone), outputs(&out));
+    for files in [&mut expected, &mut got] {
+        files.remove("runs.jsonl");
+    }
+    for (name, bytes) in &expected {
+        assert!(*bytes == got[name], "{name} differs after the resume");
+    }
+    assert_eq!(robots_logged(&alone), robots_logged(&out));
 }
 
 /// The pid of the process that mpirun (pid `parent`) started as rank `rank`, once it runs.

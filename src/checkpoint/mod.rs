@@ -87,6 +87,9 @@ pub struct RunSpec {
     pub origin: Option<Origin>,
     /// The share of the repetitions it plays (`--shard`; [`Shard::WHOLE`] for all of them).
     pub shard: Shard,
+    /// Whether the shards are the ranks of one MPI run (rank r plays shard r + 1), each
+    /// checkpointing into a folder of its own.
+    pub ranks: bool,
 }
 
 /// What a checkpoint says of itself.

@@ -48,6 +48,7 @@ fn fixture() -> Fixture {
             format: Format::Bin,
             origin: None,
             shard: crate::experiment::Shard::WHOLE,
+            ranks: false,
         },
         step: 40,
         log_bytes: 123,

@@ -57,5 +57,18 @@ mod without {
         pub fn execute(&self, _: Job, _: bool) -> Result<(), Error> {
             match *self {}
         }
+
+        /// This rank's share of a run.
+        pub fn share_of(
+            &self,
+            _: &[std::sync::Arc<crate::scenario::Setup>],
+        ) -> crate::experiment::Shard {
+            match *self {}
+        }
+
+        /// Goes on with the MPI run in a folder across the ranks.
+        pub fn resume(&self, _: std::path::PathBuf, _: Option<usize>) -> Result<(), Error> {
+            match *self {}
+        }
     }
 }

@@ -149,6 +149,14 @@ pub(super) fn prepare(
         )));
     }
     let spec = from.header.run.clone();
+    if spec.ranks {
+        return Err(Error::Usage(format!(
+            "{}: a run of {} MPI ranks, whose checkpoints are rank 0's share only: it cannot \
+             be forked yet",
+            dir.display(),
+            spec.shard.count()
+        )));
+    }
     run::points_of(&spec, &found.path, from.header.scenario_hash)?;
     let mut scenario = scenario::syntax(&spec.scenario, &spec.source)?;
     let ended = (from.state.jobs.iter()).any(|j| matches!(j.progress, Progress::Done(_)));

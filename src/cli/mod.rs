@@ -8,7 +8,7 @@ mod run;
 mod shards;
 mod snapshot;
 
-use crate::checkpoint::{self, Format, Keep, RunSpec};
+use crate::checkpoint::{Format, Keep, RunSpec};
 use crate::error::Error;
 use crate::experiment::Shard;
 use crate::kinematics::Body;
@@ -209,7 +209,7 @@ fn threads_of(threads: Option<usize>) -> Result<Option<usize>, Error> {
 /// [`cluster::Cluster::agree`]).
 pub fn execute(cli: Cli) -> Result<(), Error> {
     let ranks = match cli.task {
-        Task::Run { .. } => cluster::Cluster::start()?,
+        Task::Run { .. } | Task::Resume { .. } => cluster::Cluster::start()?,
         _ => None,
     };
     let done = dispatch(cli, ranks.as_ref());
@@ -351,12 +351,15 @@ fn dispatch(cli: Cli, ranks: Option<&cluster::Cluster>) -> Result<(), Error> {
                 format: (checkpoint_format.or(policy.map(|p| p.format))).unwrap_or_default(),
                 origin: None,
                 shard,
+                ranks: false,
             });
             let replay = replay.choose(&points)?;
+            // An MPI rank holds the worlds of its own share.
+            let held = ranks.map_or(shard, |r| r.share_of(&run::setups(&points)));
             run::fits(
                 &points,
                 (&scenario, &source),
-                (shard, threads),
+                (held, threads),
                 every.is_some(),
             )?;
             let job = run::Job {
@@ -377,43 +380,20 @@ fn dispatch(cli: Cli, ranks: Option<&cluster::Cluster>) -> Result<(), Error> {
         }
         Task::Resume { dir, threads } => {
             let threads = threads_of(threads)?;
-            let (path, from, skipped) = checkpoint::latest(&dir.join("checkpoint"))?;
-            for line in skipped {
-                eprintln!("passed over {line}");
+            if let Some(ranks) = ranks {
+                return ranks.resume(dir, threads);
             }
-            let spec = from.header.run.clone();
-            let points = run::points_of(&spec, &path, from.header.scenario_hash)?;
-            // What the run started with is in its provenance; without one, a fork's replay
-            // would not be the fork's (see `fork::prepare`), and a run's is the default.
-            let replay = match spec.origin {
-                Some(_) => None,
-                None => ReplayFlags::default().choose(&points)?,
-            };
-            run::fits(
-                &points,
-                (&spec.scenario, &spec.source),
-                (spec.shard, threads),
-                true,
-            )?;
-            eprintln!(
-                "resuming {} from step {} ({})",
-                spec.scenario.display(),
-                from.header.step,
-                path.display()
-            );
-            run::execute(
-                run::Job {
-                    scenario: spec.scenario.clone(),
-                    points,
-                    dir,
-                    threads,
-                    shard: spec.shard,
-                    spec: Some(spec),
-                    from: Some(from),
-                    replay,
-                },
-                None,
-            )
+            let job = run::resumed(dir, threads, 0)?;
+            if let Some(spec) = job.spec.as_ref().filter(|s| s.ranks) {
+                return Err(Error::Usage(format!(
+                    "{}: a run of {} MPI ranks; resume it with: mpirun -np {} motorlex resume {}",
+                    job.dir.display(),
+                    spec.shard.count(),
+                    spec.shard.count(),
+                    job.dir.display()
+                )));
+            }
+            run::execute(job, None)
         }
         Task::Merge {
             dirs,

@@ -125,7 +125,7 @@ pub(super) fn fits(
 }
 
 /// The files a run writes into its folder.
-const RUN_FILES: [&str; 7] = [
+const RUN_FILES: [&str; 8] = [
     "summary.json",
     "runs.jsonl",
     "curves.csv",
@@ -133,7 +133,24 @@ const RUN_FILES: [&str; 7] = [
     "replay.html",
     "provenance.json",
     "checkpoint",
+    RANK_FOLDERS,
 ];
+
+/// The folder, in a run's folder, of the checkpoints of an MPI run's ranks but rank 0's,
+/// one folder per rank (`ranks/R/checkpoint/`).
+pub(super) const RANK_FOLDERS: &str = "ranks";
+
+/// The folder of rank `rank`'s checkpoints in the run folder `dir`: rank 0's (and a run's
+/// of one process) is `dir/checkpoint`.
+pub(super) fn checkpoints_of(dir: &Path, rank: u32) -> PathBuf {
+    match rank {
+        0 => dir.join("checkpoint"),
+        r => dir
+            .join(RANK_FOLDERS)
+            .join(r.to_string())
+            .join("checkpoint"),
+    }
+}
 
 /// Makes `dir` a run's folder: refused if it holds an earlier run's files, unless `force`,
 /// which removes them.
@@ -250,10 +267,6 @@ pub(super) fn execute(job: Job, peers: Option<&dyn Peers>) -> Result<(), Error> 
     progress.robot_iterations(done_before);
     progress.repetitions(reps_before, reps_before, repetitions);
     let reps_done = AtomicU64::new(reps_before);
-    let no_threads = |source| Error::ThreadPool {
-        requested: threads,
-        source,
-    };
     let started = Instant::now();
     let finished = |f: experiment::Finished| {
         log.record(&points[f.point], f.condition, f.batch);
@@ -262,56 +275,23 @@ pub(super) fn execute(job: Job, peers: Option<&dyn Peers>) -> Result<(), Error> 
         progress.repetitions(batch, done + batch, repetitions);
     };
     let tick = |n| progress.robot_iterations(n);
-    let scenario_hash = checkpoint::scenario_hash(&setups);
-    let header = |spec: &RunSpec, step| -> Result<Header, Error> {
-        let (log_bytes, log_crc) = log.sync()?;
-        Ok(Header {
-            format: FORMAT_VERSION,
-            motorlex: env!("CARGO_PKG_VERSION").to_owned(),
-            scenario_hash,
-            run: spec.clone(),
-            step,
-            log_bytes,
-            log_crc,
-        })
-    };
+    let log_at = |_: u64| log.sync();
+    let results = play(
+        &setups,
+        shard,
+        threads,
+        Share {
+            spec: spec.as_ref(),
+            from: from.as_ref().map(|f| &f.state),
+            checkpoints: dir.join("checkpoint"),
+            log: &log_at,
+        },
+        &tick,
+        &finished,
+    )?;
     let in_stretches = spec
         .as_ref()
         .filter(|s| s.every.is_some() || from.is_some());
-    let results = match in_stretches {
-        None => experiment::run_points(&setups, shard, threads.unwrap_or(0), &tick, &finished)
-            .map_err(no_threads)?,
-        Some(spec) => {
-            let mut writer = Writer::new(dir.join("checkpoint"), spec.format, spec.keep);
-            let mut save = |state: &StateView| -> Result<(), Error> {
-                Ok(writer.write(&header(spec, state.step)?, state)?)
-            };
-            let stretches = Stretches {
-                every: spec.every.unwrap_or(u64::MAX),
-                save: &mut save,
-            };
-            let state = from.as_ref().map(|f| &f.state);
-            let results = experiment::run_in_stretches(
-                &setups,
-                shard,
-                threads.unwrap_or(0),
-                state,
-                stretches,
-                &tick,
-                &finished,
-            )
-            .map_err(|e| match e {
-                StretchError::Pool(source) => no_threads(source),
-                StretchError::Save(e) => e,
-                misfit => Error::from(CheckpointError::Misfit {
-                    dir: dir.join("checkpoint"),
-                    why: misfit.to_string(),
-                }),
-            })?;
-            writer.finish()?;
-            results
-        }
-    };
     progress.finish();
     let results = match peers {
         Some(peers) => {
@@ -334,7 +314,8 @@ pub(super) fn execute(job: Job, peers: Option<&dyn Peers>) -> Result<(), Error> 
             let worlds = experiment::worlds_of(shard, &setups, results);
             let view = shards::ended(&worlds);
             let mut writer = Writer::new(dir.join("checkpoint"), spec.format, spec.keep);
-            writer.write(&header(spec, view.step)?, &view)?;
+            let header = header_of(&setups, spec, view.step, log.sync()?);
+            writer.write(&header, &view)?;
             writer.finish()?;
         }
         log.finish()?;
@@ -356,6 +337,129 @@ pub(super) fn execute(job: Job, peers: Option<&dyn Peers>) -> Result<(), Error> 
     };
     show(&format!("\n{}", timing_line(made, elapsed, &dir)));
     Ok(())
+}
+
+/// The job that goes on from the last complete checkpoint of the run in `dir`, rank `rank`'s
+/// where it was an MPI run (see [`checkpoints_of`]); says which checkpoints it passed over,
+/// and, as rank 0, where it resumes from.
+pub(super) fn resumed(dir: PathBuf, threads: Option<usize>, rank: u32) -> Result<Job, Error> {
+    let (path, from, skipped) = checkpoint::latest(&checkpoints_of(&dir, rank))?;
+    for line in skipped {
+        eprintln!("passed over {line}");
+    }
+    let spec = from.header.run.clone();
+    let points = points_of(&spec, &path, from.header.scenario_hash)?;
+    // What the run started with is in its provenance; without one, a fork's replay
+    // would not be the fork's (see `fork::prepare`), and a run's is the default.
+    let replay = match spec.origin {
+        Some(_) => None,
+        None => super::ReplayFlags::default().choose(&points)?,
+    };
+    fits(
+        &points,
+        (&spec.scenario, &spec.source),
+        (spec.shard, threads),
+        true,
+    )?;
+    if rank == 0 {
+        eprintln!(
+            "resuming {} from step {} ({})",
+            spec.scenario.display(),
+            from.header.step,
+            path.display()
+        );
+    }
+    Ok(Job {
+        scenario: spec.scenario.clone(),
+        points,
+        dir,
+        threads,
+        shard: spec.shard,
+        spec: Some(spec),
+        from: Some(from),
+        replay,
+    })
+}
+
+/// How a process plays its share of a run: what the run asks for checkpoints (`spec`), the
+/// state it goes on from, where its checkpoints go, and its log's length and CRC at each.
+pub(super) struct Share<'a> {
+    /// The run's checkpointing and shard, where it has them.
+    pub spec: Option<&'a RunSpec>,
+    /// The state it goes on from, where it resumes.
+    pub from: Option<&'a ExperimentState>,
+    /// The folder of its checkpoints.
+    pub checkpoints: PathBuf,
+    /// Bytes and CRC of `runs.jsonl` on disk at a step (see [`Header::log_bytes`]).
+    pub log: &'a dyn Fn(u64) -> Result<(u64, u32), Error>,
+}
+
+/// Plays `shard` of `setups` on `threads` threads: in stretches, with a checkpoint after
+/// each, where the run checkpoints or goes on from a state; at once otherwise.
+pub(super) fn play(
+    setups: &[Arc<Setup>],
+    shard: Shard,
+    threads: Option<usize>,
+    share: Share,
+    tick: &(dyn Fn(u64) + Sync),
+    finished: &(dyn Fn(experiment::Finished) + Sync),
+) -> Result<Vec<Vec<WorldResults>>, Error> {
+    let no_threads = |source| Error::ThreadPool {
+        requested: threads,
+        source,
+    };
+    let in_stretches = (share.spec).filter(|s| s.every.is_some() || share.from.is_some());
+    let Some(spec) = in_stretches else {
+        return experiment::run_points(setups, shard, threads.unwrap_or(0), tick, finished)
+            .map_err(no_threads);
+    };
+    let header =
+        |step| -> Result<Header, Error> { Ok(header_of(setups, spec, step, (share.log)(step)?)) };
+    let mut writer = Writer::new(share.checkpoints.clone(), spec.format, spec.keep);
+    let mut save =
+        |state: &StateView| -> Result<(), Error> { Ok(writer.write(&header(state.step)?, state)?) };
+    let stretches = Stretches {
+        every: spec.every.unwrap_or(u64::MAX),
+        save: &mut save,
+    };
+    let results = experiment::run_in_stretches(
+        setups,
+        shard,
+        threads.unwrap_or(0),
+        share.from,
+        stretches,
+        tick,
+        finished,
+    )
+    .map_err(|e| match e {
+        StretchError::Pool(source) => no_threads(source),
+        StretchError::Save(e) => e,
+        misfit => Error::from(CheckpointError::Misfit {
+            dir: share.checkpoints.clone(),
+            why: misfit.to_string(),
+        }),
+    })?;
+    writer.finish()?;
+    Ok(results)
+}
+
+/// The header of a checkpoint of `spec`'s run of `setups` at `step`, `runs.jsonl` then
+/// holding `log_bytes` bytes of CRC `log_crc`.
+fn header_of(
+    setups: &[Arc<Setup>],
+    spec: &RunSpec,
+    step: u64,
+    (log_bytes, log_crc): (u64, u32),
+) -> Header {
+    Header {
+        format: FORMAT_VERSION,
+        motorlex: env!("CARGO_PKG_VERSION").to_owned(),
+        scenario_hash: checkpoint::scenario_hash(setups),
+        run: spec.clone(),
+        step,
+        log_bytes,
+        log_crc,
+    }
 }
 
 /// Robot-iterations in the parts `played` of `setups`' points and conditions.

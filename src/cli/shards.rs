@@ -16,7 +16,7 @@ use thiserror::Error;
 /// Why shards cannot be merged (exit code 2).
 #[derive(Debug, Error)]
 pub enum MergeError {
-    /// The folder holds a whole run, not a shard of one.
+    /// The folder holds a whole run (of one process or of MPI ranks), not a shard of one.
     #[error("{}: a whole run, not a shard (run with --shard I/N)", dir.display())]
     NotAShard {
         /// The folder.
@@ -139,7 +139,7 @@ fn read_shard(dir: &Path) -> Result<Found, Error> {
         eprintln!("passed over {line}");
     }
     let shard = checkpoint.header.run.shard;
-    if shard.is_whole() {
+    if shard.is_whole() || checkpoint.header.run.ranks {
         return Err(MergeError::NotAShard {
             dir: dir.to_owned(),
         }

@@ -14,6 +14,7 @@ use mpi::environment::Universe;
 use mpi::topology::SimpleCommunicator;
 use mpi::traits::*;
 use std::cell::Cell;
+use std::path::PathBuf;
 use std::time::Instant;
 
 /// Most bytes in one message.
@@ -98,17 +99,59 @@ impl Cluster {
             _ => None,
         });
         self.agree(refusal.as_ref())?;
+        self.play(job)
+    }
+
+    /// Goes on with this rank's share of the MPI run in `dir` from its last complete
+    /// checkpoint (rank 0's in `dir/checkpoint`, rank R's in `dir/ranks/R/checkpoint`);
+    /// refused unless the run was one of as many ranks.
+    pub fn resume(&self, dir: PathBuf, threads: Option<usize>) -> Result<(), Error> {
+        let job = run::resumed(dir, threads, self.rank as u32).and_then(|mut job| {
+            job.threads = job.threads.or(Some(self.threads));
+            let spec = job.spec.as_ref().expect("a resumed job has its run's spec");
+            let count = spec.shard.count();
+            match (spec.ranks, count == self.size as u32) {
+                (false, _) if self.size == 1 => Ok(job),
+                (false, _) => Err(Error::Usage(format!(
+                    "{}: not a run of MPI ranks; resume it without mpirun: motorlex resume {}",
+                    job.dir.display(),
+                    job.dir.display()
+                ))),
+                (true, false) => Err(Error::Usage(format!(
+                    "{}: a run of {count} MPI ranks, resumed on {}; resume it with: mpirun -np \
+                     {count} motorlex resume {}",
+                    job.dir.display(),
+                    self.size,
+                    job.dir.display()
+                ))),
+                (true, true) => Ok(job),
+            }
+        });
+        self.agree(job.as_ref().err())?;
+        self.play(job?)
+    }
+
+    /// Plays this rank's share of `job` once the ranks have agreed to start.
+    fn play(&self, job: Job) -> Result<(), Error> {
         let world = self.universe.world();
         let done = match (self.size, self.rank) {
             (1, _) => run::execute(job, None),
             (_, 0) => run::execute(job, Some(&Gather { world: &world })),
-            _ => serve(&world, job),
+            (_, rank) => serve(&world, rank as u32, job),
         };
         if let Err(e) = done {
             eprintln!("rank {}: {e}", self.rank);
             world.abort(i32::from(e.exit_code()));
         }
         Ok(())
+    }
+
+    /// This rank's share of a run of `setups`, where the run can be shared among the ranks
+    /// (the whole run otherwise: [`Cluster::execute`] refuses it).
+    pub fn share_of(&self, setups: &[std::sync::Arc<crate::scenario::Setup>]) -> Shard {
+        (Shard::new(self.rank as u32 + 1, self.size as u32))
+            .and_then(|s| s.fitting(setups))
+            .unwrap_or(Shard::WHOLE)
     }
 
     /// Gives `job` this rank's share of the run and its threads; refused where the run
@@ -121,13 +164,6 @@ impl Cluster {
         if !job.shard.is_whole() {
             return Err(Error::Usage(
                 "--shard: an MPI run shares its repetitions among its ranks; leave out --shard"
-                    .into(),
-            ));
-        }
-        if job.spec.is_some() {
-            return Err(Error::Usage(
-                "an MPI run is not checkpointed yet: leave out --checkpoint-every and the \
-                 scenario's `checkpoint` field, or checkpoint shards (--shard I/N) instead"
                     .into(),
             ));
         }
@@ -154,6 +190,9 @@ impl Cluster {
                 )),
                 e => Error::Usage(e.to_string()),
             })?;
+        if let Some(spec) = &mut job.spec {
+            (spec.shard, spec.ranks) = (job.shard, true);
+        }
         Ok(())
     }
 }
@@ -182,20 +221,18 @@ fn cpus_in(list: &str) -> Option<usize> {
     })
 }
 
-/// A rank other than 0: runs its share and sends its worlds to rank 0.
-fn serve(world: &SimpleCommunicator, job: Job) -> Result<(), Error> {
+/// Rank `rank` (not 0): runs its share, checkpointing into its own folder where the run
+/// checkpoints, and sends its worlds to rank 0.
+fn serve(world: &SimpleCommunicator, rank: u32, job: Job) -> Result<(), Error> {
     let setups = run::setups(&job.points);
-    let results = experiment::run_points(
-        &setups,
-        job.shard,
-        job.threads.unwrap_or(0),
-        &|_| (),
-        &|_| (),
-    )
-    .map_err(|source| Error::ThreadPool {
-        requested: job.threads,
-        source,
-    })?;
+    let share = run::Share {
+        spec: job.spec.as_ref(),
+        from: job.from.as_ref().map(|f| &f.state),
+        checkpoints: run::checkpoints_of(&job.dir, rank),
+        // Rank 0 alone writes runs.jsonl.
+        log: &|_| Ok((0, 0)),
+    };
+    let results = run::play(&setups, job.shard, job.threads, share, &|_| (), &|_| ())?;
     let worlds = experiment::worlds_of(job.shard, &setups, results);
     let bytes = postcard::to_allocvec(&worlds).expect("results always serialize");
     let root = world.process_at_rank(0);
