@@ -215,7 +215,7 @@ fn each_rank_checkpoints_and_the_run_resumes_on_as_many_ranks() {
         ),
         (
             motorlex(&["merge", s(&out), "--out", s(&dir.path().join("merged"))]),
-            "a whole run, not a shard",
+            "a whole run of 2 MPI ranks, not a shard; it ends with: mpirun -np 2 motorlex resume",
         ),
     ];
     for (run, says) in refusals {
@@ -224,11 +224,34 @@ fn each_rank_checkpoints_and_the_run_resumes_on_as_many_ranks() {
         assert_eq!(stderr.matches(says).count(), 1, "said once: {stderr}");
         assert!(!out.join("summary.json").exists());
     }
+    // Rank 1 with rank 0's checkpoints, then with none: refused, rank 1 named.
+    let (own, aside) = (out.join("ranks/1/checkpoint"), dir.path().join("aside"));
+    std::fs::rename(&own, &aside).unwrap();
+    std::fs::create_dir(&own).unwrap();
+    let first = out.join("checkpoint/step-0000000050.bin");
+    std::fs::copy(&first, own.join("step-0000000050.bin")).unwrap();
+    for says in [
+        "rank 1's checkpoints are shard 1/2 of the run, not 2/2",
+        "rank 1: ",
+    ] {
+        let run = ranks_run(2, &["resume", s(&out)]);
+        let stderr = text(&run.stderr);
+        assert_eq!(run.status.code(), Some(2), "{says}: {stderr}");
+        assert!(stderr.contains(says), "{says}: {stderr}");
+        assert!(!stderr.contains("resuming"), "{stderr}");
+        if own.exists() {
+            std::fs::remove_dir_all(&own).unwrap();
+        }
+    }
+    std::fs::rename(&aside, &own).unwrap();
     let resumed = ranks_run(2, &["resume", s(&out)]);
     let stderr = text(&resumed.stderr);
     assert_eq!(resumed.status.code(), Some(0), "{stderr}");
     assert_eq!(stderr.matches("resuming").count(), 1, "{stderr}");
     assert!(stderr.contains("from step 50"), "{stderr}");
+    // The work of both ranks after step 50: 300 robots, 50 iterations each.
+    let said = text(&resumed.stdout);
+    assert!(said.contains("15000 robot-iterations in"), "{said}");
     let (mut expected, mut got) = (outputs(&alone), outputs(&out));
     for files in [&mut expected, &mut got] {
         files.remove("runs.jsonl");

@@ -4,6 +4,7 @@
 mod cluster;
 mod describe;
 mod fork;
+mod play;
 mod run;
 mod shards;
 mod snapshot;
@@ -383,7 +384,7 @@ fn dispatch(cli: Cli, ranks: Option<&cluster::Cluster>) -> Result<(), Error> {
             if let Some(ranks) = ranks {
                 return ranks.resume(dir, threads);
             }
-            let job = run::resumed(dir, threads, 0)?;
+            let (job, resuming) = play::resumed(dir, threads, 0)?;
             if let Some(spec) = job.spec.as_ref().filter(|s| s.ranks) {
                 return Err(Error::Usage(format!(
                     "{}: a run of {} MPI ranks; resume it with: mpirun -np {} motorlex resume {}",
@@ -393,6 +394,7 @@ fn dispatch(cli: Cli, ranks: Option<&cluster::Cluster>) -> Result<(), Error> {
                     job.dir.display()
                 )));
             }
+            eprintln!("{resuming}");
             run::execute(job, None)
         }
         Task::Merge {

@@ -2,14 +2,12 @@
 //! checkpoints and its outputs.
 
 use super::describe::size;
+use super::play::{Share, header_of, play};
 use super::{shards, show};
-use crate::checkpoint::{
-    self, Checkpoint, CheckpointError, FORMAT_VERSION, Header, RunSpec, Writer,
-};
+use crate::checkpoint::{self, Checkpoint, CheckpointError, RunSpec, Writer};
 use crate::error::{Diagnostics, Error, Located};
 use crate::experiment::{
-    self, ExperimentState, Part, PlacedWorld, Progress as Stage, Shard, StateView, StretchError,
-    Stretches, WorldResults, memory,
+    self, ExperimentState, Part, PlacedWorld, Progress as Stage, Shard, WorldResults, memory,
 };
 use crate::physics::Physics;
 use crate::report::{
@@ -182,7 +180,7 @@ pub(super) fn claim_folder(dir: &Path, force: bool) -> Result<(), Error> {
 }
 
 /// Work done before `from` was taken: robot-iterations and repetitions.
-fn done_in(from: &ExperimentState) -> (u64, u64) {
+pub(super) fn done_in(from: &ExperimentState) -> (u64, u64) {
     from.jobs
         .iter()
         .fold((0, 0), |(its, reps), job| match &job.progress {
@@ -199,8 +197,9 @@ fn done_in(from: &ExperimentState) -> (u64, u64) {
 
 /// The other processes of a run shared among MPI ranks, as rank 0 sees them.
 pub(super) trait Peers {
-    /// Every other rank's worlds, once its share has ended.
-    fn gather(&self) -> Result<Vec<PlacedWorld>, Error>;
+    /// Every other rank's worlds, once its share has ended, and the robot-iterations they
+    /// had made before the checkpoints they resumed from.
+    fn gather(&self) -> Result<(Vec<PlacedWorld>, u64), Error>;
 }
 
 /// Runs `job` and writes its outputs, with the worlds of `peers` where it is rank 0 of an MPI
@@ -275,7 +274,7 @@ pub(super) fn execute(job: Job, peers: Option<&dyn Peers>) -> Result<(), Error> 
         progress.repetitions(batch, done + batch, repetitions);
     };
     let tick = |n| progress.robot_iterations(n);
-    let log_at = |_: u64| log.sync();
+    let log_at = || log.sync();
     let results = play(
         &setups,
         shard,
@@ -293,11 +292,14 @@ pub(super) fn execute(job: Job, peers: Option<&dyn Peers>) -> Result<(), Error> 
         .as_ref()
         .filter(|s| s.every.is_some() || from.is_some());
     progress.finish();
+    let mut done_by_others = 0;
     let results = match peers {
         Some(peers) => {
             let ranks = |e: experiment::JoinError| Error::Ranks(e.to_string());
             let mut worlds = experiment::worlds_of(shard, &setups, results);
-            worlds.extend(peers.gather()?);
+            let (theirs, done) = peers.gather()?;
+            done_by_others = done;
+            worlds.extend(theirs);
             experiment::order(&setups, &mut worlds).map_err(ranks)?;
             // This rank's worlds are in the log already.
             for (part, batch) in worlds.iter().filter(|(part, _)| !played.contains(part)) {
@@ -332,134 +334,14 @@ pub(super) fn execute(job: Job, peers: Option<&dyn Peers>) -> Result<(), Error> 
     write_run(&dir, &points, &results, &provenance, origin, threads)?;
     // Every rank's robot-iterations, where the run was shared among ranks.
     let made = match peers {
-        Some(_) => robot_iterations(&setups, &Shard::WHOLE.parts_of_every_point(&setups)),
+        Some(_) => {
+            let whole = robot_iterations(&setups, &Shard::WHOLE.parts_of_every_point(&setups));
+            whole - done_before - done_by_others
+        }
         None => total - done_before,
     };
     show(&format!("\n{}", timing_line(made, elapsed, &dir)));
     Ok(())
-}
-
-/// The job that goes on from the last complete checkpoint of the run in `dir`, rank `rank`'s
-/// where it was an MPI run (see [`checkpoints_of`]); says which checkpoints it passed over,
-/// and, as rank 0, where it resumes from.
-pub(super) fn resumed(dir: PathBuf, threads: Option<usize>, rank: u32) -> Result<Job, Error> {
-    let (path, from, skipped) = checkpoint::latest(&checkpoints_of(&dir, rank))?;
-    for line in skipped {
-        eprintln!("passed over {line}");
-    }
-    let spec = from.header.run.clone();
-    let points = points_of(&spec, &path, from.header.scenario_hash)?;
-    // What the run started with is in its provenance; without one, a fork's replay
-    // would not be the fork's (see `fork::prepare`), and a run's is the default.
-    let replay = match spec.origin {
-        Some(_) => None,
-        None => super::ReplayFlags::default().choose(&points)?,
-    };
-    fits(
-        &points,
-        (&spec.scenario, &spec.source),
-        (spec.shard, threads),
-        true,
-    )?;
-    if rank == 0 {
-        eprintln!(
-            "resuming {} from step {} ({})",
-            spec.scenario.display(),
-            from.header.step,
-            path.display()
-        );
-    }
-    Ok(Job {
-        scenario: spec.scenario.clone(),
-        points,
-        dir,
-        threads,
-        shard: spec.shard,
-        spec: Some(spec),
-        from: Some(from),
-        replay,
-    })
-}
-
-/// How a process plays its share of a run: what the run asks for checkpoints (`spec`), the
-/// state it goes on from, where its checkpoints go, and its log's length and CRC at each.
-pub(super) struct Share<'a> {
-    /// The run's checkpointing and shard, where it has them.
-    pub spec: Option<&'a RunSpec>,
-    /// The state it goes on from, where it resumes.
-    pub from: Option<&'a ExperimentState>,
-    /// The folder of its checkpoints.
-    pub checkpoints: PathBuf,
-    /// Bytes and CRC of `runs.jsonl` on disk at a step (see [`Header::log_bytes`]).
-    pub log: &'a dyn Fn(u64) -> Result<(u64, u32), Error>,
-}
-
-/// Plays `shard` of `setups` on `threads` threads: in stretches, with a checkpoint after
-/// each, where the run checkpoints or goes on from a state; at once otherwise.
-pub(super) fn play(
-    setups: &[Arc<Setup>],
-    shard: Shard,
-    threads: Option<usize>,
-    share: Share,
-    tick: &(dyn Fn(u64) + Sync),
-    finished: &(dyn Fn(experiment::Finished) + Sync),
-) -> Result<Vec<Vec<WorldResults>>, Error> {
-    let no_threads = |source| Error::ThreadPool {
-        requested: threads,
-        source,
-    };
-    let in_stretches = (share.spec).filter(|s| s.every.is_some() || share.from.is_some());
-    let Some(spec) = in_stretches else {
-        return experiment::run_points(setups, shard, threads.unwrap_or(0), tick, finished)
-            .map_err(no_threads);
-    };
-    let header =
-        |step| -> Result<Header, Error> { Ok(header_of(setups, spec, step, (share.log)(step)?)) };
-    let mut writer = Writer::new(share.checkpoints.clone(), spec.format, spec.keep);
-    let mut save =
-        |state: &StateView| -> Result<(), Error> { Ok(writer.write(&header(state.step)?, state)?) };
-    let stretches = Stretches {
-        every: spec.every.unwrap_or(u64::MAX),
-        save: &mut save,
-    };
-    let results = experiment::run_in_stretches(
-        setups,
-        shard,
-        threads.unwrap_or(0),
-        share.from,
-        stretches,
-        tick,
-        finished,
-    )
-    .map_err(|e| match e {
-        StretchError::Pool(source) => no_threads(source),
-        StretchError::Save(e) => e,
-        misfit => Error::from(CheckpointError::Misfit {
-            dir: share.checkpoints.clone(),
-            why: misfit.to_string(),
-        }),
-    })?;
-    writer.finish()?;
-    Ok(results)
-}
-
-/// The header of a checkpoint of `spec`'s run of `setups` at `step`, `runs.jsonl` then
-/// holding `log_bytes` bytes of CRC `log_crc`.
-fn header_of(
-    setups: &[Arc<Setup>],
-    spec: &RunSpec,
-    step: u64,
-    (log_bytes, log_crc): (u64, u32),
-) -> Header {
-    Header {
-        format: FORMAT_VERSION,
-        motorlex: env!("CARGO_PKG_VERSION").to_owned(),
-        scenario_hash: checkpoint::scenario_hash(setups),
-        run: spec.clone(),
-        step,
-        log_bytes,
-        log_crc,
-    }
 }
 
 /// Robot-iterations in the parts `played` of `setups`' points and conditions.

@@ -16,11 +16,23 @@ use thiserror::Error;
 /// Why shards cannot be merged (exit code 2).
 #[derive(Debug, Error)]
 pub enum MergeError {
-    /// The folder holds a whole run (of one process or of MPI ranks), not a shard of one.
+    /// The folder holds a whole run, not a shard of one.
     #[error("{}: a whole run, not a shard (run with --shard I/N)", dir.display())]
     NotAShard {
         /// The folder.
         dir: PathBuf,
+    },
+    /// The folder holds a run of MPI ranks, whose ranks rank 0 joins itself.
+    #[error(
+        "{}: a whole run of {count} MPI ranks, not a shard; it ends with: mpirun -np {count} motorlex resume {}",
+        dir.display(),
+        dir.display()
+    )]
+    Ranks {
+        /// The folder.
+        dir: PathBuf,
+        /// Its ranks.
+        count: u32,
     },
     /// The shard has not ended.
     #[error(
@@ -139,7 +151,15 @@ fn read_shard(dir: &Path) -> Result<Found, Error> {
         eprintln!("passed over {line}");
     }
     let shard = checkpoint.header.run.shard;
-    if shard.is_whole() || checkpoint.header.run.ranks {
+    if checkpoint.header.run.ranks {
+        let count = shard.count();
+        return Err(MergeError::Ranks {
+            dir: dir.to_owned(),
+            count,
+        }
+        .into());
+    }
+    if shard.is_whole() {
         return Err(MergeError::NotAShard {
             dir: dir.to_owned(),
         }

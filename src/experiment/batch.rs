@@ -37,7 +37,7 @@ impl Batch {
     /// The world of `part` (of `setup`'s point), before its first step.
     pub fn of(setup: Arc<Setup>, part: &Part) -> Self {
         let mut world = world::new_world(setup.clone(), part.condition);
-        let caregivers = part.carers(&setup);
+        let caregivers = part.caregiver_range(&setup);
         for rep in part.reps.clone() {
             world::spawn_part(&mut world, rep, caregivers.clone());
         }

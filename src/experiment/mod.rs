@@ -21,16 +21,16 @@ use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
 mod batch;
+mod join;
 mod lineage;
 pub mod memory;
 mod shard;
 mod stretches;
 
 pub use batch::{Batch, PARALLEL_ROBOTS};
+pub use join::{JoinError, PlacedWorld, join, order, worlds_of};
 pub use lineage::{Lineage, RepLineage};
-pub use shard::{
-    JoinError, Part, PlacedWorld, Shard, ShardError, join, order, why_uncut, worlds_of,
-};
+pub use shard::{Part, Shard, ShardError};
 pub use stretches::{
     ExperimentState, JobState, JobView, Progress, ProgressView, StateView, StretchError, Stretches,
     run_in_stretches,

@@ -7,11 +7,10 @@
 //! repetitions than shards (one world of 10^6 robots on 8 processes) is cut within its
 //! repetitions instead, at caregivers: its caregivers, listed repetition by repetition, are
 //! cut into N runs of consecutive caregivers, each with the robots it attends, where no
-//! robot meets a caregiver, a robot or an object of another caregiver's (see [`why_uncut`]).
+//! robot meets a caregiver, a robot or an object of another caregiver's (see `why_uncut`).
 //! Every robot's and caregiver's random streams come from its own indexes, so a shard's
 //! share is the bytes the whole run would have made of it.
 
-use super::WorldResults;
 use crate::scenario::{Pairing, Setup, TableScope};
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -71,7 +70,7 @@ impl Part {
     }
 
     /// The caregivers of each repetition it holds, among those of `setup` (its point's).
-    pub fn carers(&self, setup: &Setup) -> Range<u32> {
+    pub fn caregiver_range(&self, setup: &Setup) -> Range<u32> {
         (self.caregivers.clone()).unwrap_or(0..setup.population.caregivers)
     }
 
@@ -86,7 +85,7 @@ impl Part {
 
     /// Where it lies among the caregivers of its point and condition, listed repetition by
     /// repetition (`per_rep` caregivers in each).
-    fn slots(&self, per_rep: u32) -> Range<u64> {
+    pub(super) fn slots(&self, per_rep: u32) -> Range<u64> {
         let at = |rep: u32, carer: u32| u64::from(rep) * u64::from(per_rep) + u64::from(carer);
         match &self.caregivers {
             None => at(self.reps.start, 0)..at(self.reps.end, 0),
@@ -326,7 +325,7 @@ impl FromStr for Shard {
 /// Why the repetitions of `setup` cannot be cut at caregivers, where something in them crosses
 /// from one caregiver's robots to another's; `None` where each caregiver with its robots is a
 /// world of its own.
-pub fn why_uncut(setup: &Setup) -> Option<&'static str> {
+fn why_uncut(setup: &Setup) -> Option<&'static str> {
     let population = &setup.population;
     if setup.generation.is_some() {
         Some("its generations' robots are taught by the robots of a whole earlier repetition")
@@ -340,7 +339,7 @@ pub fn why_uncut(setup: &Setup) -> Option<&'static str> {
 }
 
 /// The key worlds are sorted by: point, condition, first repetition, first caregiver.
-fn order_key(part: &Part) -> (usize, usize, u32, u32) {
+pub(super) fn order_key(part: &Part) -> (usize, usize, u32, u32) {
     let first = part.caregivers.as_ref().map_or(0, |c| c.start);
     (part.point, part.condition, part.reps.start, first)
 }
@@ -366,35 +365,8 @@ fn caregiver_units(setups: &[Arc<Setup>]) -> u64 {
         .sum()
 }
 
-/// Why the shards' results do not join into a whole run.
-#[derive(Clone, Debug, PartialEq, Eq, Error)]
-pub enum JoinError {
-    /// A point or condition that the run does not have.
-    #[error("results of point {point}, condition {condition}, which the run does not have")]
-    Unknown {
-        /// The point.
-        point: usize,
-        /// The condition.
-        condition: usize,
-    },
-    /// Repetitions, or caregivers of a repetition, missing or given twice.
-    #[error(
-        "point {point}, condition {condition}: {what} {}",
-        if *.twice { "given twice" } else { "missing" }
-    )]
-    Coverage {
-        /// The point.
-        point: usize,
-        /// The condition.
-        condition: usize,
-        /// The repetitions, or the caregivers of one, with "are" or "is".
-        what: String,
-        /// Given twice rather than missing.
-        twice: bool,
-    },
-}
-
-fn fmt_range(range: &Range<u32>) -> String {
+/// "3" or "3 to 5".
+pub(super) fn fmt_range(range: &Range<u32>) -> String {
     if range.len() == 1 {
         range.start.to_string()
     } else {
@@ -402,158 +374,43 @@ fn fmt_range(range: &Range<u32>) -> String {
     }
 }
 
-/// The caregivers `slots` of a point and condition (`per_rep` per repetition) in words, with
-/// the verb: "repetitions 2 to 3 are", "repetition 0, caregivers 5 to 9 are".
-fn fmt_slots(slots: Range<u64>, per_rep: u32) -> String {
-    let per = u64::from(per_rep.max(1));
-    let (first, last) = (slots.start / per, (slots.end - 1) / per);
-    if slots.start.is_multiple_of(per) && slots.end.is_multiple_of(per) {
-        let reps = first as u32..last as u32 + 1;
-        let noun = if reps.len() == 1 {
-            "repetition"
-        } else {
-            "repetitions"
-        };
-        let verb = if reps.len() == 1 { "is" } else { "are" };
-        return format!("{noun} {} {verb}", fmt_range(&reps));
-    }
-    let carers = |rep: u64, range: Range<u64>| {
-        let within = (range.start - rep * per) as u32..(range.end - rep * per) as u32;
-        let verb = if within.len() == 1 { "is" } else { "are" };
-        format!("repetition {rep}, caregivers {} {verb}", fmt_range(&within))
-    };
-    match first == last {
-        true => carers(first, slots),
-        false => carers(first, slots.start..(first + 1) * per),
-    }
-}
-
-/// A world's results with what it played.
-pub type PlacedWorld = (Part, WorldResults);
-
-/// The results of `shard` of a run of `setups` as one world per part it played, from the
-/// results [`super::run_points`] gave for it.
-pub fn worlds_of(
-    shard: Shard,
-    setups: &[Arc<Setup>],
-    mut results: Vec<Vec<WorldResults>>,
-) -> Vec<PlacedWorld> {
-    (shard.parts_of_every_point(setups).into_iter())
-        .map(|part| {
-            let results = results[part.point][part.condition].take_reps(part.reps.end);
-            (part, results)
-        })
-        .collect()
-}
-
-/// Sorts the worlds of a run of `setups` by point, condition, first repetition and first
-/// caregiver, and refuses them unless they hold every caregiver of every repetition of every
-/// point and condition once.
-pub fn order(setups: &[Arc<Setup>], worlds: &mut [PlacedWorld]) -> Result<(), JoinError> {
-    worlds.sort_by_key(|(part, _)| order_key(part));
-    let mut next: Vec<Vec<u64>> = setups.iter().map(|s| vec![0; s.conditions.len()]).collect();
-    for (part, _) in worlds.iter() {
-        let (point, condition) = (part.point, part.condition);
-        let Some(at) = next.get_mut(point).and_then(|p| p.get_mut(condition)) else {
-            return Err(JoinError::Unknown { point, condition });
-        };
-        let per_rep = setups[point].population.caregivers;
-        let slots = part.slots(per_rep);
-        if slots.start != *at {
-            let twice = slots.start < *at;
-            let gap = if twice {
-                slots.start..slots.end.min(*at)
-            } else {
-                *at..slots.start
-            };
-            return Err(JoinError::Coverage {
-                point,
-                condition,
-                what: fmt_slots(gap, per_rep),
-                twice,
-            });
-        }
-        *at = slots.end;
-    }
-    for (point, (setup, next)) in setups.iter().zip(&next).enumerate() {
-        let per_rep = setup.population.caregivers;
-        let end = u64::from(setup.reps) * u64::from(per_rep);
-        if let Some((condition, &at)) = next.iter().enumerate().find(|(_, at)| **at < end) {
-            return Err(JoinError::Coverage {
-                point,
-                condition,
-                what: fmt_slots(at..end, per_rep),
-                twice: false,
-            });
-        }
-    }
-    Ok(())
-}
-
-/// The results of a whole run of `setups`, per point then per condition in (rep, index) order,
-/// from the worlds of its shards, in any order; refused unless they hold every caregiver of
-/// every repetition once. The caregivers of a repetition cut among shards are given the steps
-/// of the longest of its worlds, as its one world would have run.
-pub fn join(
-    setups: &[Arc<Setup>],
-    mut worlds: Vec<PlacedWorld>,
-) -> Result<Vec<Vec<WorldResults>>, JoinError> {
-    order(setups, &mut worlds)?;
-    let mut out: Vec<Vec<WorldResults>> = setups
-        .iter()
-        .map(|s| vec![WorldResults::default(); s.conditions.len()])
-        .collect();
-    let mut cut = false;
-    for (part, results) in worlds {
-        cut |= part.caregivers.is_some();
-        out[part.point][part.condition].extend(results);
-    }
-    if cut {
-        out.iter_mut().flatten().for_each(WorldResults::rejoin);
-    }
-    Ok(out)
-}
-
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
-    use crate::experiment::{CaregiverResult, RobotResult};
-    use crate::world::{CaregiverId, RobotId};
-    use proptest::prelude::*;
 
     fn loaded(file: &str) -> Setup {
         crate::scenario::load(std::path::Path::new(file)).expect("a bundled scenario")
     }
 
-    /// Points of `reps` repetitions each of the paper's vocabulary scenario (one caregiver).
-    fn setups(reps: &[u32]) -> Vec<Arc<Setup>> {
-        let setup = loaded("scenarios/paper_vocabulary.ron");
-        reps.iter()
-            .map(|&reps| {
-                Arc::new(Setup {
-                    reps,
-                    ..setup.clone()
-                })
+    /// Points of `reps` repetitions each of `setup`.
+    fn points(setup: &Setup, reps: &[u32]) -> Vec<Arc<Setup>> {
+        let point = |reps| {
+            Arc::new(Setup {
+                reps,
+                ..setup.clone()
             })
-            .collect()
+        };
+        reps.iter().map(|&reps| point(reps)).collect()
+    }
+
+    /// Points of `reps` repetitions each of the paper's vocabulary scenario (one caregiver).
+    pub(in crate::experiment) fn setups(reps: &[u32]) -> Vec<Arc<Setup>> {
+        points(&loaded("scenarios/paper_vocabulary.ron"), reps)
     }
 
     /// Points of `reps` repetitions each of a population of `robots` robots and `caregivers`
     /// caregivers.
-    fn populations(reps: &[u32], robots: u32, caregivers: u32) -> Vec<Arc<Setup>> {
+    pub(in crate::experiment) fn populations(
+        reps: &[u32],
+        robots: u32,
+        caregivers: u32,
+    ) -> Vec<Arc<Setup>> {
         let mut setup = loaded("scenarios/population_100k.ron");
         (setup.population.robots, setup.population.caregivers) = (robots, caregivers);
-        reps.iter()
-            .map(|&reps| {
-                Arc::new(Setup {
-                    reps,
-                    ..setup.clone()
-                })
-            })
-            .collect()
+        points(&setup, reps)
     }
 
-    fn cut(point: usize, rep: u32, caregivers: Range<u32>) -> Part {
+    pub(in crate::experiment) fn cut(point: usize, rep: u32, caregivers: Range<u32>) -> Part {
         Part {
             point,
             condition: 0,
@@ -665,158 +522,5 @@ mod tests {
             matches!(refused, Err(ShardError::Uncut { .. })),
             "{refused:?}"
         );
-    }
-
-    /// The results of `part` of `setup`: a robot with no steps for each robot it holds, a
-    /// caregiver for each caregiver, whose steps are `steps`.
-    fn results(setup: &Setup, part: &Part, steps: u32) -> WorldResults {
-        let carers = part.carers(setup);
-        let mut out = WorldResults::default();
-        for rep in part.reps.clone() {
-            out.caregivers
-                .extend(carers.clone().map(|index| CaregiverResult {
-                    id: CaregiverId { rep, index },
-                    served: 0,
-                    peak: 0,
-                    from_memory: 0,
-                    misled: 0,
-                    steps,
-                }));
-            out.robots
-                .extend(setup.wards_of(carers.clone()).map(|index| RobotResult {
-                    id: RobotId { rep, index },
-                    steps: Vec::new(),
-                    nouns: 0,
-                    verbs: 0,
-                    waits: 0,
-                    words: Vec::new(),
-                    acquired: Vec::new(),
-                    table: None,
-                    verb_model: None,
-                    lineage: None,
-                    teacher: None,
-                }));
-        }
-        out
-    }
-
-    #[test]
-    fn joining_refuses_gaps_and_repeats() {
-        let setups = setups(&[4]);
-        let world = |c, reps: Range<u32>| {
-            let part = Part::whole(0, c, reps);
-            let results = results(&setups[0], &part, 0);
-            (part, results)
-        };
-        let whole = vec![world(1, 0..4), world(0, 2..4), world(0, 0..2)];
-        let joined = join(&setups, whole).unwrap();
-        let reps: Vec<u32> = joined[0][0].caregivers.iter().map(|c| c.id.rep).collect();
-        assert_eq!(reps, [0, 1, 2, 3]);
-        let gap = vec![world(1, 0..4), world(0, 0..1), world(0, 2..4)];
-        assert_eq!(
-            join(&setups, gap),
-            Err(JoinError::Coverage {
-                point: 0,
-                condition: 0,
-                what: "repetition 1 is".into(),
-                twice: false
-            })
-        );
-        let twice = vec![world(1, 0..4), world(0, 0..3), world(0, 2..4)];
-        assert_eq!(
-            join(&setups, twice).unwrap_err().to_string(),
-            "point 0, condition 0: repetition 2 is given twice"
-        );
-        let short = vec![world(1, 0..4), world(0, 0..2)];
-        assert_eq!(
-            join(&setups, short).unwrap_err().to_string(),
-            "point 0, condition 0: repetitions 2 to 3 are missing"
-        );
-        let unknown = vec![world(2, 0..4)];
-        assert!(matches!(
-            join(&setups, unknown),
-            Err(JoinError::Unknown { .. })
-        ));
-    }
-
-    #[test]
-    fn joining_refuses_missing_and_repeated_caregivers() {
-        let setups = populations(&[1], 100, 10);
-        let world = |caregivers: Range<u32>| {
-            let part = cut(0, 0, caregivers);
-            let results = results(&setups[0], &part, 0);
-            (part, results)
-        };
-        let gap = vec![world(0..4), world(5..10)];
-        assert_eq!(
-            join(&setups, gap).unwrap_err().to_string(),
-            "point 0, condition 0: repetition 0, caregivers 4 is missing"
-        );
-        let twice = vec![world(0..4), world(2..10)];
-        assert_eq!(
-            join(&setups, twice).unwrap_err().to_string(),
-            "point 0, condition 0: repetition 0, caregivers 2 to 3 are given twice"
-        );
-        let short = vec![world(0..4)];
-        assert_eq!(
-            join(&setups, short).unwrap_err().to_string(),
-            "point 0, condition 0: repetition 0, caregivers 4 to 9 are missing"
-        );
-    }
-
-    #[test]
-    fn a_cut_repetition_joins_with_the_steps_of_its_longest_part() {
-        let setups = populations(&[1], 100, 10);
-        let (a, b) = (cut(0, 0, 0..4), cut(0, 0, 4..10));
-        let worlds = vec![
-            (b.clone(), results(&setups[0], &b, 7)),
-            (a.clone(), results(&setups[0], &a, 9)),
-        ];
-        let joined = join(&setups, worlds).unwrap();
-        let steps: Vec<u32> = joined[0][0].caregivers.iter().map(|c| c.steps).collect();
-        assert_eq!(steps, [9; 10]);
-    }
-
-    proptest! {
-        #[test]
-        fn the_shards_of_a_run_play_each_robot_once(
-            reps in proptest::collection::vec(1u32..6, 1..4),
-            caregivers in 1u32..12,
-            per_caregiver in 1u32..4,
-            count in 1u32..40,
-        ) {
-            let setups = populations(&reps, caregivers * per_caregiver + 1, caregivers);
-            prop_assume!(Shard::new(1, count).unwrap().fitting(&setups).is_ok());
-            let by_caregivers = u64::from(count) > units(&setups);
-            let mut all: Vec<PlacedWorld> = Vec::new();
-            let mut sizes = Vec::new();
-            for i in 1..=count {
-                let mine = Shard::new(i, count).unwrap().parts(&setups);
-                prop_assert!(!mine.is_empty());
-                let size = |p: &Part| match by_caregivers {
-                    true => p.reps.len() * p.carers(&setups[p.point]).len(),
-                    false => p.reps.len(),
-                };
-                sizes.push(mine.iter().map(size).sum::<usize>());
-                for part in mine {
-                    let results = results(&setups[part.point], &part, 0);
-                    all.push((part, results));
-                }
-            }
-            prop_assert!(sizes.iter().max().unwrap() - sizes.iter().min().unwrap() <= 1);
-            let joined = join(&setups, all).unwrap();
-            for (point, conditions) in joined.iter().enumerate() {
-                let population = &setups[point].population;
-                let robots: Vec<RobotId> = (0..reps[point])
-                    .flat_map(|rep| (0..population.robots).map(move |index| RobotId { rep, index }))
-                    .collect();
-                for condition in conditions {
-                    let played: Vec<RobotId> = condition.robots.iter().map(|r| r.id).collect();
-                    prop_assert_eq!(&played, &robots);
-                    let carers = condition.caregivers.len() as u32;
-                    prop_assert_eq!(carers, reps[point] * population.caregivers);
-                }
-            }
-        }
     }
 }

@@ -66,10 +66,10 @@ pub fn spawn_rep(world: &mut World, rep: u32) -> Vec<Entity> {
     spawn_part(world, rep, 0..caregivers)
 }
 
-/// Spawns caregivers `carers` of repetition `rep` into `world` as [`spawn_rep`] does, with
+/// Spawns caregivers `held` of repetition `rep` into `world` as [`spawn_rep`] does, with
 /// the robots they attend ([`Setup::wards_of`]) and their tables, each robot and caregiver
 /// with the streams of its index in the whole repetition. Returns the robots.
-pub fn spawn_part(world: &mut World, rep: u32, carers: Range<u32>) -> Vec<Entity> {
+pub fn spawn_part(world: &mut World, rep: u32, held: Range<u32>) -> Vec<Entity> {
     let rules = world.resource::<Rules>().clone();
     let setup = &rules.setup;
     let condition = &setup.conditions[rules.condition];
@@ -92,7 +92,7 @@ pub fn spawn_part(world: &mut World, rep: u32, carers: Range<u32>) -> Vec<Entity
     };
     let shared = (setup.population.table == TableScope::Shared).then(|| table(world, None));
     let presence = |caregiver: u32| setup.presence_of(rules.condition, caregiver);
-    let caregivers: Vec<Entity> = (carers.clone())
+    let caregivers: Vec<Entity> = (held.clone())
         .map(|index| {
             world
                 .spawn((
@@ -123,7 +123,7 @@ pub fn spawn_part(world: &mut World, rep: u32, carers: Range<u32>) -> Vec<Entity
                 .id()
         })
         .collect();
-    let ids: Vec<(Entity, CaregiverId)> = (carers.clone())
+    let ids: Vec<(Entity, CaregiverId)> = (held.clone())
         .zip(&caregivers)
         .map(|(index, &e)| (e, CaregiverId { rep, index }))
         .collect();
@@ -161,10 +161,10 @@ pub fn spawn_part(world: &mut World, rep: u32, carers: Range<u32>) -> Vec<Entity
     let utterable = setup.proto_words.len() + setup.objects.len();
     let all_objects = homes_where(setup, |_| true);
     // Each robot's first look through its cameras is its own computation: done in parallel.
-    let robots: Vec<u32> = if carers == (0..setup.population.caregivers) {
+    let robots: Vec<u32> = if held == (0..setup.population.caregivers) {
         (0..setup.population.robots).collect()
     } else {
-        setup.wards_of(carers.clone()).collect()
+        setup.wards_of(held.clone()).collect()
     };
     let looks: Vec<Eyes> = (robots.par_iter())
         .map(|&index| first_look(setup, condition.key, rep, index))
@@ -226,7 +226,7 @@ pub fn spawn_part(world: &mut World, rep: u32, carers: Range<u32>) -> Vec<Entity
                 },
                 eyes,
                 surroundings: Surroundings(objects.into_iter().collect()),
-                cared_by: CaredBy(caregivers[(setup.caregiver_for(index) - carers.start) as usize]),
+                cared_by: CaredBy(caregivers[(setup.caregiver_for(index) - held.start) as usize]),
                 percept: Percept {
                     caregiver_present: false,
                     on_table: all_objects,

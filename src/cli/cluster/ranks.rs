@@ -1,10 +1,12 @@
 //! The ranks of an MPI run and what passes between them. At the start: the ranks on each
 //! node (a communicator split), then whether every rank can start (an all-reduce of one byte,
 //! rank 0's byte broadcast, a barrier). At the end, each rank's worlds to rank 0: their
-//! postcard encoding, one gathered length per rank, then the bytes point to point in messages
-//! of at most [`CHUNK`] bytes, since MPI counts are 32-bit. Rank 0 says on stderr how long it
-//! waited for the others and how long their results took to arrive.
+//! postcard encoding, one gathered length (with the work done before a resume) per rank, then
+//! the bytes point to point in messages of at most [`CHUNK`] bytes, since MPI counts are
+//! 32-bit. Rank 0 says on stderr how long it waited for the others and how long their
+//! results took to arrive.
 
+use crate::cli::play;
 use crate::cli::run::{self, Job, Peers};
 use crate::error::Error;
 use crate::experiment::{self, PlacedWorld, Shard, ShardError};
@@ -106,29 +108,40 @@ impl Cluster {
     /// checkpoint (rank 0's in `dir/checkpoint`, rank R's in `dir/ranks/R/checkpoint`);
     /// refused unless the run was one of as many ranks.
     pub fn resume(&self, dir: PathBuf, threads: Option<usize>) -> Result<(), Error> {
-        let job = run::resumed(dir, threads, self.rank as u32).and_then(|mut job| {
+        let rank = self.rank as u32;
+        let job = play::resumed(dir, threads, rank).and_then(|(mut job, resuming)| {
             job.threads = job.threads.or(Some(self.threads));
             let spec = job.spec.as_ref().expect("a resumed job has its run's spec");
             let count = spec.shard.count();
-            match (spec.ranks, count == self.size as u32) {
-                (false, _) if self.size == 1 => Ok(job),
-                (false, _) => Err(Error::Usage(format!(
-                    "{}: not a run of MPI ranks; resume it without mpirun: motorlex resume {}",
-                    job.dir.display(),
-                    job.dir.display()
-                ))),
-                (true, false) => Err(Error::Usage(format!(
-                    "{}: a run of {count} MPI ranks, resumed on {}; resume it with: mpirun -np \
-                     {count} motorlex resume {}",
-                    job.dir.display(),
-                    self.size,
-                    job.dir.display()
-                ))),
-                (true, true) => Ok(job),
+            let own = spec.shard.index() == rank + 1;
+            let (dir, size) = (job.dir.display(), self.size);
+            let refusal = match (spec.ranks, count == size as u32, own) {
+                (false, ..) if size == 1 => None,
+                (false, ..) => Some(format!(
+                    "{dir}: not a run of MPI ranks; resume it without mpirun: motorlex resume {dir}"
+                )),
+                (true, false, _) => Some(format!(
+                    "{dir}: a run of {count} MPI ranks, resumed on {size}; resume it with: \
+                     mpirun -np {count} motorlex resume {dir}"
+                )),
+                (true, true, false) => Some(format!(
+                    "{dir}: rank {rank}'s checkpoints are shard {} of the run, not {}/{count}",
+                    spec.shard,
+                    rank + 1
+                )),
+                (true, true, true) => None,
+            };
+            match refusal {
+                Some(why) => Err(Error::Usage(why)),
+                None => Ok((job, resuming)),
             }
         });
         self.agree(job.as_ref().err())?;
-        self.play(job?)
+        let (job, resuming) = job?;
+        if rank == 0 {
+            eprintln!("{resuming}");
+        }
+        self.play(job)
     }
 
     /// Plays this rank's share of `job` once the ranks have agreed to start.
@@ -222,21 +235,23 @@ fn cpus_in(list: &str) -> Option<usize> {
 }
 
 /// Rank `rank` (not 0): runs its share, checkpointing into its own folder where the run
-/// checkpoints, and sends its worlds to rank 0.
+/// checkpoints, and sends rank 0 its worlds, with the robot-iterations it had made before the
+/// checkpoint it resumed from.
 fn serve(world: &SimpleCommunicator, rank: u32, job: Job) -> Result<(), Error> {
     let setups = run::setups(&job.points);
-    let share = run::Share {
+    let share = play::Share {
         spec: job.spec.as_ref(),
         from: job.from.as_ref().map(|f| &f.state),
         checkpoints: run::checkpoints_of(&job.dir, rank),
         // Rank 0 alone writes runs.jsonl.
-        log: &|_| Ok((0, 0)),
+        log: &|| Ok((0, 0)),
     };
-    let results = run::play(&setups, job.shard, job.threads, share, &|_| (), &|_| ())?;
+    let results = play::play(&setups, job.shard, job.threads, share, &|_| (), &|_| ())?;
+    let done = job.from.as_ref().map_or(0, |f| run::done_in(&f.state).0);
     let worlds = experiment::worlds_of(job.shard, &setups, results);
     let bytes = postcard::to_allocvec(&worlds).expect("results always serialize");
     let root = world.process_at_rank(0);
-    root.gather_into(&(bytes.len() as u64));
+    root.gather_into(&[bytes.len() as u64, done][..]);
     for chunk in bytes.chunks(CHUNK) {
         root.send(chunk);
     }
@@ -249,11 +264,14 @@ struct Gather<'a> {
 }
 
 impl Peers for Gather<'_> {
-    fn gather(&self) -> Result<Vec<PlacedWorld>, Error> {
+    fn gather(&self) -> Result<(Vec<PlacedWorld>, u64), Error> {
         let waiting = Instant::now();
-        let mut lengths = vec![0u64; self.world.size() as usize];
-        (self.world.process_at_rank(0)).gather_into_root(&0u64, &mut lengths[..]);
+        // Each rank's length of results and work done before its resume.
+        let mut sent = vec![0u64; 2 * self.world.size() as usize];
+        (self.world.process_at_rank(0)).gather_into_root(&[0u64, 0][..], &mut sent[..]);
         let (waited, receiving) = (waiting.elapsed(), Instant::now());
+        let lengths: Vec<u64> = sent.iter().step_by(2).copied().collect();
+        let done: u64 = sent.iter().skip(1).step_by(2).sum();
         let mut worlds = Vec::new();
         for (rank, &length) in lengths.iter().enumerate().skip(1) {
             let mut bytes = vec![0u8; length as usize];
@@ -273,7 +291,7 @@ impl Peers for Gather<'_> {
             lengths.iter().sum::<u64>(),
             receiving.elapsed().as_secs_f64()
         );
-        Ok(worlds)
+        Ok((worlds, done))
     }
 }
 
