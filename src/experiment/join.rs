@@ -212,20 +212,10 @@ mod tests {
                     misled: 0,
                     steps,
                 }));
-            out.robots
-                .extend(setup.wards_of(carers.clone()).map(|index| RobotResult {
-                    id: RobotId { rep, index },
-                    steps: Vec::new(),
-                    nouns: 0,
-                    verbs: 0,
-                    waits: 0,
-                    words: Vec::new(),
-                    acquired: Vec::new(),
-                    table: None,
-                    verb_model: None,
-                    lineage: None,
-                    teacher: None,
-                }));
+            out.robots.extend(
+                (setup.wards_of(carers.clone()))
+                    .map(|index| RobotResult::blank(RobotId { rep, index })),
+            );
         }
         out
     }

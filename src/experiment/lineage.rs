@@ -228,25 +228,16 @@ mod tests {
     fn rep(names: &[[Option<WordId>; 2]]) -> WorldResults {
         let robots = (names.iter().enumerate())
             .map(|(index, names)| RobotResult {
-                id: RobotId {
-                    rep: 0,
-                    index: index as u32,
-                },
-                steps: Vec::new(),
-                nouns: 0,
-                verbs: 0,
-                waits: 0,
-                words: Vec::new(),
-                acquired: Vec::new(),
-                table: None,
-                verb_model: None,
                 lineage: Some(Lineage {
                     names: names.to_vec(),
                     others: 0,
                     teacher_words: None,
                     teacher_verbs: None,
                 }),
-                teacher: None,
+                ..RobotResult::blank(RobotId {
+                    rep: 0,
+                    index: index as u32,
+                })
             })
             .collect();
         WorldResults {

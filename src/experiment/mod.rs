@@ -91,6 +91,26 @@ pub struct RobotResult {
     pub teacher: Option<Box<Teacher>>,
 }
 
+#[cfg(test)]
+impl RobotResult {
+    /// Robot `id` with nothing recorded, for tests to fill in what they look at.
+    pub(crate) fn blank(id: RobotId) -> Self {
+        Self {
+            id,
+            steps: Vec::new(),
+            nouns: 0,
+            verbs: 0,
+            waits: 0,
+            words: Vec::new(),
+            acquired: Vec::new(),
+            table: None,
+            verb_model: None,
+            lineage: None,
+            teacher: None,
+        }
+    }
+}
+
 /// What a robot's verb model heard and how its test phase went.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct VerbResult {
@@ -174,7 +194,13 @@ pub fn run_batch(
     reps: std::ops::Range<u32>,
     tick: &(dyn Fn(u64) + Sync),
 ) -> WorldResults {
-    let mut batch = Batch::new(setup.clone(), condition, reps);
+    run_part(setup, &Part::whole(0, condition, reps), tick)
+}
+
+/// Runs `part` (of `setup`'s point) in one world, from the first step to the end of the test
+/// phase.
+fn run_part(setup: &Arc<Setup>, part: &Part, tick: &(dyn Fn(u64) + Sync)) -> WorldResults {
+    let mut batch = Batch::of(setup.clone(), part);
     batch.advance(u64::MAX, tick);
     batch.finish()
 }
@@ -374,9 +400,7 @@ pub fn run_points(
                         .map(|(point, batch)| (point, condition, batch))
                         .collect();
                 }
-                let mut world = Batch::of(setups[point].clone(), &part);
-                world.advance(u64::MAX, tick);
-                let batch = world.finish();
+                let batch = run_part(&setups[point], &part, tick);
                 finished(Finished {
                     point,
                     condition,

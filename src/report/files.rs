@@ -368,7 +368,6 @@ mod tests {
         let word = setup.objects[0].name;
         let robots = (0..2 * ROBOTS_PER_CHUNK as u32 + 3)
             .map(|index| RobotResult {
-                id: RobotId { rep: 1, index },
                 steps: vec![
                     Step {
                         need: 1,
@@ -377,14 +376,10 @@ mod tests {
                     4
                 ],
                 nouns: 1,
-                verbs: 0,
                 waits: index,
                 words: vec![word],
                 acquired: vec![(1, word)],
-                table: None,
-                verb_model: None,
-                lineage: None,
-                teacher: None,
+                ..RobotResult::blank(RobotId { rep: 1, index })
             })
             .collect();
         let point = Point {

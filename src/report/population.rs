@@ -372,7 +372,6 @@ mod tests {
     fn robots(count: u32, iterations: usize) -> Vec<RobotResult> {
         (0..count)
             .map(|index| RobotResult {
-                id: RobotId { rep: 0, index },
                 steps: (0..iterations - (index as usize % 7))
                     .map(|i| {
                         let satisfied = (i * 31 + index as usize * 17) % 5 < 2 + i * 3 / iterations;
@@ -382,15 +381,7 @@ mod tests {
                         }
                     })
                     .collect(),
-                nouns: 0,
-                verbs: 0,
-                waits: 0,
-                words: Vec::new(),
-                acquired: Vec::new(),
-                table: None,
-                verb_model: None,
-                lineage: None,
-                teacher: None,
+                ..RobotResult::blank(RobotId { rep: 0, index })
             })
             .collect()
     }
