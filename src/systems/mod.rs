@@ -44,9 +44,18 @@ macro_rules! each {
         if $threading.parallel {
             $query.par_iter_mut().for_each($body)
         } else {
-            $query.iter_mut().for_each($body)
+            $crate::systems::in_order($query.iter_mut(), $body)
         }
     };
+}
+
+/// Calls `body` on every item of `items` in a `for` loop, which walks a query by its `next`:
+/// bevy's `for_each` walks it by `fold`, which does not inline the body (a call per item).
+#[inline(always)]
+fn in_order<I: Iterator>(items: I, mut body: impl FnMut(I::Item)) {
+    for item in items {
+        body(item)
+    }
 }
 
 mod action;
