@@ -11,6 +11,9 @@ pub const LANES: usize = 8;
 /// x86_64), so that every update is a run of whole vectors.
 const RUN: usize = 4;
 
+/// An update works on at most this many runs at once (16 outputs: four SSE registers of sums).
+const GROUP: usize = 4;
+
 /// A single-layer linear network from `inputs` features to `outputs` scores, with room for
 /// `N` weights inline (more are stored on the heap).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -72,29 +75,57 @@ impl<const N: usize> Lms<N> {
     /// One LMS step towards a target that is 1 on the outputs in `hot` (distinct) and 0
     /// elsewhere.
     ///
-    /// Works run by run so that the sums for different outputs proceed side by side.
+    /// Works on up to [`GROUP`] runs at once, a number known at compile time, so that their
+    /// sums stay in registers while the inputs are walked.
     pub fn train_hot(&mut self, x: &[f32], hot: &[usize]) {
+        let runs = self.stride / RUN;
+        let mut first = 0;
+        while runs - first >= GROUP {
+            self.train_runs::<GROUP>(x, hot, first);
+            first += GROUP;
+        }
+        match runs - first {
+            0 => {}
+            1 => self.train_runs::<1>(x, hot, first),
+            2 => self.train_runs::<2>(x, hot, first),
+            _ => self.train_runs::<3>(x, hot, first),
+        }
+    }
+
+    /// [`Lms::train_hot`] on the `R` runs of outputs from run `first` on: each output's
+    /// prediction summed over the inputs in order, then its step, then its weights.
+    #[inline(always)]
+    fn train_runs<const R: usize>(&mut self, x: &[f32], hot: &[usize], first: usize) {
         let (inputs, stride, rate) = (self.inputs, self.stride, self.rate);
         let x = &x[..inputs];
         let weights = &mut self.weights[..inputs * stride];
-        for run in 0..stride / RUN {
-            let mut step = [0.0f32; RUN];
-            for (row, &xi) in weights.chunks_exact(stride).zip(x) {
-                let w = &row.as_chunks::<RUN>().0[run];
+        let runs = |row: &[f32]| -> [[f32; RUN]; R] {
+            *(row.as_chunks::<RUN>().0[first..].first_chunk::<R>())
+                .expect("R runs from `first` lie within the stride")
+        };
+        let mut step = [[0.0f32; RUN]; R];
+        for (row, &xi) in weights.chunks_exact(stride).zip(x) {
+            let w = runs(row);
+            for r in 0..R {
                 for k in 0..RUN {
-                    step[k] += w[k] * xi;
+                    step[r][k] += w[r][k] * xi;
                 }
             }
-            for s in &mut step {
-                *s *= -rate;
+        }
+        for s in step.as_flattened_mut() {
+            *s *= -rate;
+        }
+        for &j in hot {
+            if let Some(s) = (j / RUN).checked_sub(first).and_then(|r| step.get_mut(r)) {
+                s[j % RUN] += rate;
             }
-            for &j in hot.iter().filter(|&&j| j / RUN == run) {
-                step[j % RUN] += rate;
-            }
-            for (row, &xi) in weights.chunks_exact_mut(stride).zip(x) {
-                let w = &mut row.as_chunks_mut::<RUN>().0[run];
+        }
+        for (row, &xi) in weights.chunks_exact_mut(stride).zip(x) {
+            let w = (row.as_chunks_mut::<RUN>().0[first..].first_chunk_mut::<R>())
+                .expect("R runs from `first` lie within the stride");
+            for r in 0..R {
                 for k in 0..RUN {
-                    w[k] += step[k] * xi;
+                    w[r][k] += step[r][k] * xi;
                 }
             }
         }
