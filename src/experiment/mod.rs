@@ -37,7 +37,7 @@ pub use stretches::{
 };
 
 /// Most repetitions in one world.
-const MAX_BATCH: u32 = 128;
+const MAX_BATCH: u32 = 512;
 
 /// Sizes the compute task pool that large worlds spread their robots over (`threads`, 0 for
 /// all cores). The pool lives for the process: a later call keeps the first size, which
