@@ -69,28 +69,31 @@ fn maxima_of(values: &[f32]) -> u64 {
 }
 
 /// The maxima of 1 to 64 finite values, as bits: [`maxima_plain`] four values at a time, with
-/// SSE (228 -> 178 instructions per choice in `paper_motor`, 8 % of its wall time; the scalar
-/// scan's branches mispredict on random Q-values).
+/// SSE (228 -> 163 instructions per choice in `paper_motor`, 8 % of its wall time; the scalar
+/// scan's branches mispredict on random Q-values). The last values, fewer than four, are
+/// padded with the first, which cannot raise the maximum, and their padding bits dropped.
 #[cfg(all(target_arch = "x86_64", target_feature = "sse"))]
 #[target_feature(enable = "sse")]
 fn maxima(values: &[f32]) -> u64 {
     use std::arch::x86_64::*;
     let (chunks, rest) = values.as_chunks::<4>();
+    let mut tail = [values[0]; 4];
+    tail[..rest.len()].copy_from_slice(rest);
     let load = |c: &[f32; 4]| _mm_setr_ps(c[0], c[1], c[2], c[3]);
-    let mut top = _mm_set1_ps(values[0]);
+    let mut top = load(&tail);
     for c in chunks {
         top = _mm_max_ps(top, load(c));
     }
     let top = _mm_max_ps(top, _mm_movehl_ps(top, top));
     let top = _mm_max_ss(top, _mm_shuffle_ps::<1>(top, top));
-    let top = rest.iter().fold(_mm_cvtss_f32(top), |m, &v| larger(m, v));
+    let top = _mm_shuffle_ps::<0>(top, top);
+    let bits = |c: &[f32; 4]| _mm_movemask_ps(_mm_cmpeq_ps(load(c), top)) as u64;
     let mut maxima = 0u64;
     for (j, c) in chunks.iter().enumerate() {
-        let bits = _mm_movemask_ps(_mm_cmpeq_ps(load(c), _mm_set1_ps(top)));
-        maxima |= (bits as u64) << (4 * j);
+        maxima |= bits(c) << (4 * j);
     }
-    for (i, &v) in (4 * chunks.len()..).zip(rest) {
-        maxima |= u64::from(v == top) << i;
+    if !rest.is_empty() {
+        maxima |= (bits(&tail) & ((1 << rest.len()) - 1)) << (4 * chunks.len());
     }
     maxima
 }
