@@ -146,7 +146,8 @@ pub fn acquire(
     memory: &mut ContextualBandit,
     q: f32,
 ) -> Option<usize> {
-    let arm = arms.iter().position(|&a| a == Arm::Word(word));
+    // Arms are distinct, and the nouns heard are the last ones added: searched from the end.
+    let arm = arms.iter().rposition(|&a| a == Arm::Word(word));
     if lexicon.insert(word) && utterable && arm.is_none() && memory.push_arm(q).is_some() {
         arms.push(Arm::Word(word));
         return Some(arms.len() - 1);

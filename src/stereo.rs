@@ -58,8 +58,11 @@ impl StereoRig {
     /// The images of `point` (root frame), or `None` when either camera does not see it
     /// (behind the rig or outside the field of view).
     pub fn project(&self, point: DVec3) -> Option<Projection> {
-        let p = self.pose.inverse().transform_point3(point);
-        let f = self.focal();
+        self.project_local(self.pose.inverse().transform_point3(point), self.focal())
+    }
+
+    /// [`StereoRig::project`] of `p`, a point in the rig's frame, with focal length `f`.
+    fn project_local(&self, p: DVec3, f: f64) -> Option<Projection> {
         let (half_w, half_v) = ((self.hfov / 2.0).tan(), (self.vfov / 2.0).tan());
         let mut image = [0.0; 2];
         for (u, side) in image.iter_mut().zip([1.0, -1.0]) {
@@ -89,18 +92,19 @@ impl StereoRig {
         noise: f64,
         rng: &mut R,
     ) -> Option<DVec3> {
-        let seen = self.project(point)?;
+        // The pose's inverse and the focal length, computed once for the look.
+        let (truth, f) = (self.pose.inverse().transform_point3(point), self.focal());
+        let seen = self.project_local(truth, f)?;
         let left = seen.left + noise * gaussian(rng);
         let right = seen.right + noise * gaussian(rng);
         let d = left - right;
         if d <= 0.0 {
             return None;
         }
-        let depth = self.depth(d);
-        let truth = self.pose.inverse().transform_point3(point);
+        let depth = f * self.baseline / d;
         // Lateral position from the mean image coordinate, height from the true ray.
         let u = (left + right) / 2.0;
-        let local = DVec3::new(depth, -u * depth / self.focal(), truth.z / truth.x * depth);
+        let local = DVec3::new(depth, -u * depth / f, truth.z / truth.x * depth);
         Some(self.pose.transform_point3(local))
     }
 }
