@@ -159,10 +159,8 @@ struct Walked {
 pub fn curves(setup: &Setup, robots: &[RobotResult], phases: &[(u32, u32)]) -> CurvePass {
     let iterations = setup.iterations as usize;
     let (lo, hi) = setup.reward_range();
-    let bin = |v: f64| {
-        let span = (hi - lo).max(f64::MIN_POSITIVE);
-        (((v - lo) / span * BINS as f64) as usize).min(BINS - 1)
-    };
+    let span = (hi - lo).max(f64::MIN_POSITIVE);
+    let bin = |v: f64| (((v - lo) / span * BINS as f64) as usize).min(BINS - 1);
     let walk = |chunk: &[RobotResult]| {
         let mut walked = Walked {
             curves: Vec::with_capacity(chunk.len() * iterations),
@@ -176,7 +174,8 @@ pub fn curves(setup: &Setup, robots: &[RobotResult], phases: &[(u32, u32)]) -> C
         );
         for r in chunk {
             rewards.clear();
-            rewards.extend(r.steps.iter().map(|s| s.reward(setup.robot_of(r.id.index))));
+            let params = setup.robot_of(r.id.index);
+            rewards.extend(r.steps.iter().map(|s| s.reward(params)));
             moving_average(&rewards, setup.window as usize, &mut ma);
             let curve = &ma[..ma.len().min(iterations)];
             for (i, &v) in curve.iter().enumerate() {
