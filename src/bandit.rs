@@ -78,7 +78,10 @@ fn maxima(values: &[f32]) -> u64 {
     use std::arch::x86_64::*;
     let (chunks, rest) = values.as_chunks::<4>();
     let mut tail = [values[0]; 4];
-    tail[..rest.len()].copy_from_slice(rest);
+    // Value by value: at most three, where a slice copy would call `memcpy`.
+    for (t, &v) in tail.iter_mut().zip(rest) {
+        *t = v;
+    }
     let load = |c: &[f32; 4]| _mm_setr_ps(c[0], c[1], c[2], c[3]);
     let mut top = load(&tail);
     for c in chunks {
@@ -260,10 +263,19 @@ impl ContextualBandit {
 
     /// The row of `context`, creating it when new: as a copy of the most similar known context
     /// (ties go to the one met first) or, for the very first context, filled by `first`.
+    #[inline]
     pub fn row_for(&mut self, context: Context, first: impl FnOnce(&mut [f32])) -> usize {
-        if let Some(row) = self.contexts.iter().position(|&c| c == context) {
-            return row;
+        match self.contexts.iter().position(|&c| c == context) {
+            Some(row) => row,
+            None => self.new_row(context, first),
         }
+    }
+
+    /// The row of `context`, met for the first time (see [`ContextualBandit::row_for`]): a
+    /// few times a run, so kept out of line from the search that finds known contexts.
+    #[cold]
+    #[inline(never)]
+    fn new_row(&mut self, context: Context, first: impl FnOnce(&mut [f32])) -> usize {
         let source = self
             .contexts
             .iter()
