@@ -243,12 +243,13 @@ pub fn learn(learner: Learner, turn: &Turn, setup: &Setup, params: &Robot) {
     // Audition: the label's words; joint attention grounds its verb in the gesture just made
     // and its noun in the object attended to.
     let heard = turn.name_heard.map(|(object, _)| object);
-    let (verbs, label) = turn.label.map_or((SmallVec::new(), None), |label| {
-        label.parts(&setup.dictionary, &setup.caregiver.phrases, heard)
+    let label = turn.label.and_then(|label| {
+        let (verbs, noun) = label.parts(&setup.dictionary, &setup.caregiver.phrases, heard);
+        for verb in verbs {
+            lexicon.insert(verb);
+        }
+        noun
     });
-    for verb in verbs {
-        lexicon.insert(verb);
-    }
     for (object, name) in [turn.name_heard, label].into_iter().flatten() {
         let name_arm = acquire(name, true, lexicon, arms, memory, params.new_word_q);
         let got_it = obtained == Some(object);
