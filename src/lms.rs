@@ -75,8 +75,8 @@ impl<const N: usize> Lms<N> {
     /// One LMS step towards a target that is 1 on the outputs in `hot` (distinct) and 0
     /// elsewhere.
     ///
-    /// Works on up to [`GROUP`] runs at once, a number known at compile time, so that their
-    /// sums stay in registers while the inputs are walked.
+    /// Works on up to four runs of outputs at once, a number known at compile time, so that
+    /// their sums stay in registers while the inputs are walked.
     pub fn train_hot(&mut self, x: &[f32], hot: &[usize]) {
         let runs = self.stride / RUN;
         let mut first = 0;
@@ -321,6 +321,47 @@ mod tests {
                         "w[{}][{}]: {} against {}", i, j, net.score(&unit, j), w);
                 }
             }
+        }
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn train_hot_matches_the_plain_rule_bit_for_bit(
+            inputs in 1usize..8,
+            outputs in 1usize..40,
+            steps in proptest::collection::vec(
+                (
+                    proptest::collection::vec(-1.0f32..1.0, 8),
+                    proptest::collection::btree_set(0usize..40, 0..3),
+                ),
+                1..12,
+            ),
+        ) {
+            // Each output on its own, as the rule was written before outputs were grouped:
+            // its prediction summed over the inputs in order, its step, then its weights.
+            let mut net = Lms::new(inputs, outputs, 0.1);
+            let mut plain = net.weights.to_vec();
+            let stride = net.stride;
+            for (x, hot) in &steps {
+                let hot: std::collections::BTreeSet<usize> = hot.iter().map(|&j| j % outputs).collect();
+                let hot: Vec<usize> = hot.into_iter().collect();
+                for j in 0..stride {
+                    let mut step = 0.0f32;
+                    for i in 0..inputs {
+                        step += plain[i * stride + j] * x[i];
+                    }
+                    step *= -0.1;
+                    if hot.contains(&j) {
+                        step += 0.1;
+                    }
+                    for i in 0..inputs {
+                        plain[i * stride + j] += step * x[i];
+                    }
+                }
+                net.train_hot(x, &hot);
+            }
+            let bits = |w: &[f32]| w.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+            proptest::prop_assert_eq!(bits(&net.weights), bits(&plain));
         }
     }
 
