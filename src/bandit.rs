@@ -70,9 +70,9 @@ fn maxima_of(values: &[f32]) -> u64 {
 
 /// The maxima of 1 to 64 finite values, as bits: [`maxima_plain`] four values at a time, with
 /// SSE (when adopted, 228 -> 178 instructions per choice in `paper_motor` and 8 % of its wall
-/// time; the scalar
-/// scan's branches mispredict on random Q-values). The last values, fewer than four, are
-/// padded with the first, which cannot raise the maximum, and their padding bits dropped.
+/// time; the scalar scan's branches mispredict on random Q-values). The last values, fewer
+/// than four, are padded with the first, which cannot raise the maximum, and their padding
+/// bits dropped.
 #[cfg(all(target_arch = "x86_64", target_feature = "sse"))]
 #[target_feature(enable = "sse")]
 fn maxima(values: &[f32]) -> u64 {
