@@ -83,8 +83,7 @@ pub(super) fn play(
         requested: threads,
         source,
     };
-    let in_stretches = (share.spec).filter(|s| s.every.is_some() || share.from.is_some());
-    let Some(spec) = in_stretches else {
+    let Some(spec) = in_stretches(share.spec, share.from.is_some()) else {
         return experiment::run_points(setups, shard, threads.unwrap_or(0), tick, finished)
             .map_err(no_threads);
     };
@@ -116,6 +115,12 @@ pub(super) fn play(
     })?;
     writer.finish()?;
     Ok(results)
+}
+
+/// The checkpointing of a run that plays in stretches (see [`play`]): one that checkpoints, or
+/// that `resumes` from a checkpoint; `None` for a run played at once.
+pub(super) fn in_stretches(spec: Option<&RunSpec>, resumes: bool) -> Option<&RunSpec> {
+    spec.filter(|s| s.every.is_some() || resumes)
 }
 
 /// The header of a checkpoint of `spec`'s run of `setups` at `step`, `runs.jsonl` then

@@ -2,7 +2,7 @@
 //! checkpoints and its outputs.
 
 use super::describe::size;
-use super::play::{Share, header_of, play};
+use super::play::{Share, header_of, in_stretches, play};
 use super::{shards, show};
 use crate::checkpoint::{self, Checkpoint, CheckpointError, RunSpec, Writer};
 use crate::error::{Diagnostics, Error, Located};
@@ -288,9 +288,7 @@ pub(super) fn execute(job: Job, peers: Option<&dyn Peers>) -> Result<(), Error> 
         &tick,
         &finished,
     )?;
-    let in_stretches = spec
-        .as_ref()
-        .filter(|s| s.every.is_some() || from.is_some());
+    let stretched = in_stretches(spec.as_ref(), from.is_some());
     progress.finish();
     let mut done_by_others = 0;
     let results = match peers {
@@ -312,7 +310,7 @@ pub(super) fn execute(job: Job, peers: Option<&dyn Peers>) -> Result<(), Error> 
     // Every rank's share included, where the run was shared among ranks.
     let elapsed = started.elapsed();
     if !shard.is_whole() && peers.is_none() {
-        if let (Some(spec), None) = (&spec, in_stretches) {
+        if let (Some(spec), None) = (&spec, stretched) {
             let worlds = experiment::worlds_of(shard, &setups, results);
             let view = shards::ended(&worlds);
             let mut writer = Writer::new(dir.join("checkpoint"), spec.format, spec.keep);
