@@ -198,9 +198,9 @@ struct Borrowed<'a> {
 
 /// Writes checkpoints into a folder, atomically: each to a temporary file, synced, then
 /// renamed; with [`Keep::Last`] the earlier ones are removed only then. A checkpoint is
-/// encoded (its blocks side by side) and handed to the system at once; it is synced to disk
-/// while the run goes on, and the next one, or [`Writer::finish`], waits for that and reports
-/// its failure. The blocks of a checkpoint are kept, for the next one to encode into.
+/// encoded (its blocks side by side) at once; it is written and synced to disk while the run
+/// goes on, and the next one, or [`Writer::finish`], waits for that and reports its failure.
+/// The blocks of a checkpoint are kept, for the next one to encode into.
 pub struct Writer {
     dir: PathBuf,
     format: Format,
@@ -235,16 +235,12 @@ impl Writer {
             Format::Bin => encode_bin(header, state, std::mem::take(&mut self.spare)),
             Format::Ron => Ok(vec![encode_ron(&Borrowed { header, state })]),
         };
-        let written = pieces.and_then(|pieces| {
-            write_pieces(&file, &pieces).map_err(io(&temporary))?;
-            Ok(pieces)
-        });
-        let pieces = written.inspect_err(|_| {
+        let pieces = pieces.inspect_err(|_| {
             let _ = fs::remove_file(&temporary);
         })?;
         let (dir, keep) = (dir.clone(), self.keep);
         self.pending = Some(std::thread::spawn(move || {
-            settle(&dir, file, (&temporary, &final_path), keep)?;
+            settle(&dir, (file, &pieces), (&temporary, &final_path), keep)?;
             Ok(pieces)
         }));
         Ok(())
@@ -274,16 +270,16 @@ fn write_pieces(mut file: &File, pieces: &[Vec<u8>]) -> std::io::Result<()> {
     pieces.iter().try_for_each(|piece| file.write_all(piece))
 }
 
-/// Syncs `file` at `temporary`, renames it to `final_path` and syncs the folder; then
-/// removes the earlier checkpoints (with [`Keep::Last`]) and temporary files left by a run
-/// killed while writing.
+/// Writes `pieces` into `file` at `temporary` and syncs it (removing it if either fails),
+/// renames it to `final_path` and syncs the folder; then removes the earlier checkpoints
+/// (with [`Keep::Last`]) and temporary files left by a run killed while writing.
 fn settle(
     dir: &Path,
-    file: File,
+    (file, pieces): (File, &[Vec<u8>]),
     (temporary, final_path): (&Path, &Path),
     keep: Keep,
 ) -> Result<(), CheckpointError> {
-    file.sync_all().map_err(|e| {
+    (write_pieces(&file, pieces).and_then(|()| file.sync_all())).map_err(|e| {
         let _ = fs::remove_file(temporary);
         io(temporary)(e)
     })?;

@@ -306,7 +306,7 @@ fn collect_robots(setup: &Setup, world: &mut World) -> Vec<RobotResult> {
 }
 
 /// Fills in the teacher every robot of `world` makes (see [`Teacher::of`]) in `results`,
-/// collected from it.
+/// collected from it; the robots side by side on the current thread pool.
 fn keep_teachers(setup: &Setup, world: &mut World, results: &mut WorldResults) {
     let mut robots = world.query::<(
         &RobotId,
@@ -316,18 +316,23 @@ fn keep_teachers(setup: &Setup, world: &mut World, results: &mut WorldResults) {
         &Affordance,
         &Naming,
     )>();
+    let mut known: Vec<Option<Knowledge>> = (results.robots.iter()).map(|_| None).collect();
     for (id, memory, repertoire, lexicon, affordance, naming) in robots.iter(world) {
-        let knowledge = Knowledge {
-            memory: &memory.0,
-            arms: &repertoire.0,
-            lexicon: &lexicon.0,
-            affordance: &affordance.0,
-            naming: &naming.0,
-        };
         if let Ok(at) = results.robots.binary_search_by_key(id, |r| r.id) {
-            results.robots[at].teacher = Some(Box::new(Teacher::of(setup, &knowledge)));
+            known[at] = Some(Knowledge {
+                memory: &memory.0,
+                arms: &repertoire.0,
+                lexicon: &lexicon.0,
+                affordance: &affordance.0,
+                naming: &naming.0,
+            });
         }
     }
+    (results.robots.par_iter_mut().zip(known)).for_each(|(robot, knowledge)| {
+        if let Some(knowledge) = knowledge {
+            robot.teacher = Some(Box::new(Teacher::of(setup, &knowledge)));
+        }
+    });
 }
 
 /// Runs `reps` repetitions of every condition on `threads` threads (0: all cores); `tick` is
