@@ -1,6 +1,7 @@
 //! `mpirun -np K motorlex run ...` (cargo feature `mpi`): the outputs of one process for
-//! K = 1, 2, 3 (a sweep, repetitions, and one world cut at caregivers), checkpoints per rank
-//! and a resume on as many ranks, bad input said once, and a rank that dies ends the run.
+//! K = 1, 2, 3 (a sweep, repetitions, and one world cut at caregivers), also where robots
+//! meet across ranks (re-dealt, or contending for a shared table), checkpoints per rank and a
+//! resume on as many ranks, bad input said once, and a rank that dies ends the run.
 //!
 //! These tests need a build with `--features mpi` and OpenMPI's `mpirun`. Without either they
 //! say on the terminal that they were skipped, and why; `.ci/run` installs OpenMPI, sets
@@ -113,6 +114,92 @@ fn one_two_or_three_ranks_write_the_outputs_of_one_process() {
 }
 
 #[test]
+fn robots_that_meet_across_ranks_give_the_outputs_of_one_process() {
+    if !can_run("robots_that_meet_across_ranks_give_the_outputs_of_one_process") {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let cases = [
+        // Robots re-dealt among all 30 caregivers, on one shared table: with 2 repetitions
+        // on 3 ranks, rank 1 holds parts of both.
+        (", pairing: Reshuffle(every: 10)", "2", 3),
+        // Robots that wait for busy caregivers, re-dealt with their own tables.
+        (
+            ", capacity: 3, memory: PerRobot, table: PerRobot, pairing: Reshuffle(every: 7)",
+            "1",
+            3,
+        ),
+        // Re-dealt robots contending for the objects of their shared table.
+        (", pairing: Reshuffle(every: 9), in_use_steps: 3", "1", 2),
+    ];
+    for (population, reps, ranks) in cases {
+        let scenario = dir.path().join("met.ron");
+        std::fs::write(&scenario, small_population(population)).unwrap();
+        let alone = dir.path().join("alone");
+        let args = ["run", s(&scenario), "--reps", reps];
+        let run = motorlex(&[&args[..], &["--out", s(&alone)]].concat());
+        assert_eq!(run.status.code(), Some(0), "{}", text(&run.stderr));
+        let mut expected = outputs(&alone);
+        expected.remove("runs.jsonl");
+        let out = dir.path().join("ranks");
+        let run = ranks_run(ranks, &[&args[..], &["--out", s(&out)]].concat());
+        assert_eq!(
+            run.status.code(),
+            Some(0),
+            "{population}: {}",
+            text(&run.stderr)
+        );
+        let mut got = outputs(&out);
+        got.remove("runs.jsonl");
+        for (name, bytes) in &expected {
+            assert!(
+                *bytes == got[name],
+                "{population}, {ranks} ranks: {name} differs"
+            );
+        }
+        assert_eq!(robots_logged(&alone), robots_logged(&out), "{population}");
+        for folder in [&alone, &out] {
+            std::fs::remove_dir_all(folder).unwrap();
+        }
+    }
+    // Contested, not re-dealt: checkpointed on 2 ranks, and resumed from step 50.
+    let scenario = dir.path().join("contested.ron");
+    std::fs::write(&scenario, small_population(", in_use_steps: 2")).unwrap();
+    let alone = dir.path().join("alone");
+    let run = motorlex(&["run", s(&scenario), "--out", s(&alone)]);
+    assert_eq!(run.status.code(), Some(0), "{}", text(&run.stderr));
+    let out = dir.path().join("ranks");
+    let args = [
+        "run",
+        s(&scenario),
+        "--checkpoint-every",
+        "25",
+        "--out",
+        s(&out),
+    ];
+    let run = ranks_run(2, &[&args[..], &["--checkpoint-keep", "all"]].concat());
+    assert_eq!(run.status.code(), Some(0), "{}", text(&run.stderr));
+    for folder in ["checkpoint", "ranks/1/checkpoint"] {
+        for step in [75, 100] {
+            std::fs::remove_file(out.join(format!("{folder}/step-{step:010}.bin"))).unwrap();
+        }
+    }
+    std::fs::remove_file(out.join("summary.json")).unwrap();
+    let resumed = ranks_run(2, &["resume", s(&out)]);
+    let stderr = text(&resumed.stderr);
+    assert_eq!(resumed.status.code(), Some(0), "{stderr}");
+    assert!(stderr.contains("from step 50"), "{stderr}");
+    let (mut expected, mut got) = (outputs(&alone), outputs(&out));
+    for files in [&mut expected, &mut got] {
+        files.remove("runs.jsonl");
+    }
+    for (name, bytes) in &expected {
+        assert!(*bytes == got[name], "{name} differs after the resume");
+    }
+    assert_eq!(robots_logged(&alone), robots_logged(&out));
+}
+
+#[test]
 fn bad_input_is_said_once_and_refused_by_every_rank() {
     if !can_run("bad_input_is_said_once_and_refused_by_every_rank") {
         return;
@@ -134,9 +221,16 @@ fn bad_input_is_said_once_and_refused_by_every_rank() {
             "iterations must be at least 1",
         ),
         (
-            &["run", s(&redealt), "--out", s(&out)],
-            "2 MPI ranks share a run's repetitions, and this run has 1 (points x conditions x \
-             reps), which cannot be cut at caregivers: its robots are dealt anew",
+            &[
+                "run",
+                s(&redealt),
+                "--checkpoint-every",
+                "10",
+                "--out",
+                s(&out),
+            ],
+            "--checkpoint-every: the repetitions of this run are cut among the ranks, and \
+             their robots move from rank to rank",
         ),
         (
             &[

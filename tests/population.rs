@@ -241,12 +241,8 @@ fn a_taken_object_is_gone_for_the_others_on_a_shared_table() {
     let state = snapshot(&mut world);
     assert_eq!(state.objects.len(), 12);
     for object in &state.objects {
-        let holder = state
-            .robots
-            .iter()
-            .find(|r| Some(r.entity) == object.in_use.by);
         assert_eq!(
-            holder.map(|r| r.id.index),
+            object.in_use.by.map(|r| r.index),
             object.id.owner,
             "only its owner takes an object"
         );

@@ -1,7 +1,8 @@
 //! `mpirun -np K motorlex run SCENARIO`: the run shared among K MPI ranks. Rank r plays
-//! shard r + 1 of K (its share of the repetitions and sweep points), and rank 0 gathers every
-//! rank's worlds and writes the outputs, byte-identical to one process. A build without the
-//! `mpi` feature has no [`Cluster`], and refuses to be started as several ranks.
+//! shard r + 1 of K (its share of the repetitions and sweep points, or of the caregivers of
+//! a repetition, talking to the ranks that share it), and rank 0 gathers every rank's worlds
+//! and writes the outputs, byte-identical to one process. A build without the `mpi` feature
+//! has no [`Cluster`], and refuses to be started as several ranks.
 
 #[cfg(feature = "mpi")]
 mod ranks;

@@ -11,7 +11,7 @@ mod snapshot;
 
 use crate::checkpoint::{Format, Keep, RunSpec};
 use crate::error::Error;
-use crate::experiment::Shard;
+use crate::experiment::{Shard, unlinked};
 use crate::kinematics::Body;
 use crate::physics::Physics;
 use crate::scenario::{self, bodies};
@@ -377,7 +377,7 @@ fn dispatch(cli: Cli, ranks: Option<&cluster::Cluster>) -> Result<(), Error> {
                 return ranks.execute(job, force);
             }
             run::claim_folder(&job.dir, force)?;
-            run::execute(job, None)
+            run::execute(job, None, &unlinked)
         }
         Task::Resume { dir, threads } => {
             let threads = threads_of(threads)?;
@@ -395,7 +395,7 @@ fn dispatch(cli: Cli, ranks: Option<&cluster::Cluster>) -> Result<(), Error> {
                 )));
             }
             eprintln!("{resuming}");
-            run::execute(job, None)
+            run::execute(job, None, &unlinked)
         }
         Task::Merge {
             dirs,
@@ -426,7 +426,7 @@ fn dispatch(cli: Cli, ranks: Option<&cluster::Cluster>) -> Result<(), Error> {
             let job = fork::prepare(&dir, at, &set, out, threads)?;
             run::claim_folder(&job.dir, force)?;
             fork::copy_log(&dir, &job)?;
-            run::execute(job, None)
+            run::execute(job, None, &unlinked)
         }
         Task::Report { dir } => {
             let path = crate::report::report_folder(&dir)?;

@@ -5,7 +5,7 @@ use super::run::{Job, checkpoints_of, fits, points_of};
 use crate::checkpoint::{self, CheckpointError, FORMAT_VERSION, Header, RunSpec, Writer};
 use crate::error::Error;
 use crate::experiment::{
-    self, ExperimentState, Shard, StateView, StretchError, Stretches, WorldResults,
+    self, ExperimentState, Links, Shard, StateView, StretchError, Stretches, WorldResults,
 };
 use crate::scenario::Setup;
 use std::path::PathBuf;
@@ -73,7 +73,7 @@ pub(super) struct Share<'a> {
 /// each, where the run checkpoints or goes on from a state; at once otherwise.
 pub(super) fn play(
     setups: &[Arc<Setup>],
-    shard: Shard,
+    (shard, links): (Shard, Links),
     threads: Option<usize>,
     share: Share,
     tick: &(dyn Fn(u64) + Sync),
@@ -84,8 +84,14 @@ pub(super) fn play(
         source,
     };
     let Some(spec) = in_stretches(share.spec, share.from.is_some()) else {
-        return experiment::run_points(setups, shard, threads.unwrap_or(0), tick, finished)
-            .map_err(no_threads);
+        return experiment::run_points(
+            setups,
+            (shard, links),
+            threads.unwrap_or(0),
+            tick,
+            finished,
+        )
+        .map_err(no_threads);
     };
     let header =
         |step| -> Result<Header, Error> { Ok(header_of(setups, spec, step, (share.log)()?)) };
@@ -98,7 +104,7 @@ pub(super) fn play(
     };
     let results = experiment::run_in_stretches(
         setups,
-        shard,
+        (shard, links),
         threads.unwrap_or(0),
         share.from,
         stretches,

@@ -7,7 +7,7 @@ use super::{shards, show};
 use crate::checkpoint::{self, Checkpoint, CheckpointError, RunSpec, Writer};
 use crate::error::{Diagnostics, Error, Located};
 use crate::experiment::{
-    self, ExperimentState, Part, PlacedWorld, Progress as Stage, Shard, WorldResults, memory,
+    self, ExperimentState, Links, Part, PlacedWorld, Progress as Stage, Shard, WorldResults, memory,
 };
 use crate::physics::Physics;
 use crate::report::{
@@ -203,8 +203,9 @@ pub(super) trait Peers {
 }
 
 /// Runs `job` and writes its outputs, with the worlds of `peers` where it is rank 0 of an MPI
-/// run; a shard writes the checkpoint of its end instead, for `motorlex merge` to join.
-pub(super) fn execute(job: Job, peers: Option<&dyn Peers>) -> Result<(), Error> {
+/// run (whose worlds that hold part of a repetition get their `links` to the other ranks); a
+/// shard writes the checkpoint of its end instead, for `motorlex merge` to join.
+pub(super) fn execute(job: Job, peers: Option<&dyn Peers>, links: Links) -> Result<(), Error> {
     let Job {
         scenario,
         points,
@@ -277,7 +278,7 @@ pub(super) fn execute(job: Job, peers: Option<&dyn Peers>) -> Result<(), Error> 
     let log_at = || log.sync();
     let results = play(
         &setups,
-        shard,
+        (shard, links),
         threads,
         Share {
             spec: spec.as_ref(),

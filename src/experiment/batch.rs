@@ -5,7 +5,9 @@ use super::{Part, WorldResults, collect, keep_teachers};
 use crate::replay::Tape;
 use crate::scenario::Setup;
 use crate::systems;
-use crate::world::{self, Clock, RestoreError, RobotId, Threading, Turns, WorldState, WorldView};
+use crate::world::{
+    self, Clock, Link, RestoreError, RobotId, Threading, Turns, WorldState, WorldView,
+};
 use bevy_ecs::prelude::*;
 use bevy_ecs::schedule::Schedule;
 use std::ops::Range;
@@ -23,8 +25,12 @@ pub struct Batch {
     schedule: Schedule,
     /// Robots in the world.
     robots: u64,
-    /// Robot-iterations made so far.
+    /// Robot-iterations made so far (in a linked world, by all the repetition's robots).
     done: u64,
+    /// Robot-iterations to make (in a linked world, by all the repetition's robots).
+    target: u64,
+    /// The processes it shares its repetition with, if it holds only part of one.
+    link: Option<Link>,
     turns: QueryState<&'static Turns>,
 }
 
@@ -65,13 +71,25 @@ impl Batch {
         let mut turns = world.query::<&Turns>();
         let done = sum(&mut turns, &world);
         Self {
+            target: robots * u64::from(setup.iterations),
             setup,
             world,
             schedule: systems::schedule(),
             robots,
             done,
+            link: None,
             turns,
         }
+    }
+
+    /// The same world, holding its part of a repetition that `link`'s processes share (its
+    /// first step not yet run): it runs until every robot of the repetition has had its
+    /// iterations, in step with the others.
+    pub fn linked(mut self, link: Link) -> Self {
+        self.target = u64::from(self.setup.population.robots) * u64::from(self.setup.iterations);
+        self.world.insert_resource(link.clone());
+        self.link = Some(link);
+        self
     }
 
     /// Steps the world has run.
@@ -81,14 +99,27 @@ impl Batch {
 
     /// Whether every robot has had all its iterations.
     pub fn is_done(&self) -> bool {
-        self.done >= self.robots * u64::from(self.setup.iterations)
+        self.done >= self.target
     }
 
     /// Runs steps until the world has run `until` steps or every robot has had its
     /// iterations, whichever comes first; `tick` hears how many robot-iterations each step
     /// made.
     pub fn advance(&mut self, until: u64, tick: &(dyn Fn(u64) + Sync)) {
-        if !self.setup.anyone_waits() {
+        if let Some(link) = self.link.clone() {
+            // Every process runs the step, and hears how many robot-iterations all made; it
+            // shows its part's share of them.
+            let share = |n: u64| {
+                let part = u128::from(n) * u128::from(self.robots);
+                (part / u128::from(self.setup.population.robots.max(1))) as u64
+            };
+            while !self.is_done() && self.step() < until {
+                self.schedule.run(&mut self.world);
+                let now = link.crossing.sum(sum(&mut self.turns, &self.world));
+                tick(share(now) - share(self.done));
+                self.done = now;
+            }
+        } else if !self.setup.anyone_waits() {
             // Nobody waits: every step is one iteration of every robot.
             let end = until.min(u64::from(self.setup.iterations));
             for _ in self.step()..end {

@@ -12,7 +12,7 @@ use crate::scenario::Setup;
 use crate::teacher::{Knowledge, Teacher};
 use crate::verbs::{Measures, Trial, measure};
 use crate::world::{
-    Acquired, Affordance, Attention, CaregiverId, Clock, History, Lexicon, Memory, Naming,
+    Acquired, Affordance, Attention, CaregiverId, Clock, History, Lexicon, Link, Memory, Naming,
     Repertoire, RobotId, Step, Trials, Verbs, Waits,
 };
 use bevy_ecs::prelude::*;
@@ -23,6 +23,8 @@ use std::sync::Arc;
 mod batch;
 mod join;
 mod lineage;
+#[cfg(test)]
+mod linked_tests;
 pub mod memory;
 mod shard;
 mod stretches;
@@ -52,6 +54,15 @@ fn init_task_pool(threads: usize) {
         };
         builder.thread_name("motorlex".into()).build()
     });
+}
+
+/// Gives each world that holds part of a repetition cut among processes that talk (see
+/// [`Shard::talking`]) its [`Link`] to the others; `None` for every other world.
+pub type Links<'a> = &'a (dyn Fn(&Part) -> Option<Link> + Sync);
+
+/// No world is linked: the [`Links`] of a run in one process.
+pub fn unlinked(_: &Part) -> Option<Link> {
+    None
 }
 
 /// A robot's Q-table as it ended: its arms and one row per context.
@@ -194,13 +205,21 @@ pub fn run_batch(
     reps: std::ops::Range<u32>,
     tick: &(dyn Fn(u64) + Sync),
 ) -> WorldResults {
-    run_part(setup, &Part::whole(0, condition, reps), tick)
+    run_part(setup, &Part::whole(0, condition, reps), &unlinked, tick)
 }
 
 /// Runs `part` (of `setup`'s point) in one world, from the first step to the end of the test
 /// phase.
-fn run_part(setup: &Arc<Setup>, part: &Part, tick: &(dyn Fn(u64) + Sync)) -> WorldResults {
+fn run_part(
+    setup: &Arc<Setup>,
+    part: &Part,
+    links: Links,
+    tick: &(dyn Fn(u64) + Sync),
+) -> WorldResults {
     let mut batch = Batch::of(setup.clone(), part);
+    if let Some(link) = links(part) {
+        batch = batch.linked(link);
+    }
     batch.advance(u64::MAX, tick);
     batch.finish()
 }
@@ -352,7 +371,7 @@ pub fn run(
             ..(**setup).clone()
         })
     };
-    let mut points = run_points(&[setup], Shard::WHOLE, threads, tick, &|_| ())?;
+    let mut points = run_points(&[setup], (Shard::WHOLE, &unlinked), threads, tick, &|_| ())?;
     Ok(points.pop().unwrap_or_default())
 }
 
@@ -375,7 +394,7 @@ pub struct Finished<'a> {
 /// per condition, in (rep, index) order, whatever the thread count.
 pub fn run_points(
     setups: &[Arc<Setup>],
-    shard: Shard,
+    (shard, links): (Shard, Links),
     threads: usize,
     tick: &(dyn Fn(u64) + Sync),
     finished: &(dyn Fn(Finished) + Sync),
@@ -405,7 +424,7 @@ pub fn run_points(
                         .map(|(point, batch)| (point, condition, batch))
                         .collect();
                 }
-                let batch = run_part(&setups[point], &part, tick);
+                let batch = run_part(&setups[point], &part, links, tick);
                 finished(Finished {
                     point,
                     condition,

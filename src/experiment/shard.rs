@@ -7,7 +7,8 @@
 //! repetitions than shards (one world of 10^6 robots on 8 processes) is cut within its
 //! repetitions instead, at caregivers: its caregivers, listed repetition by repetition, are
 //! cut into N runs of consecutive caregivers, each with the robots it attends, where no
-//! robot meets a caregiver, a robot or an object of another caregiver's (see `why_uncut`).
+//! robot meets a caregiver, a robot or an object of another caregiver's, or where the shards
+//! talk while they run and send what crosses (see `why_uncut` and [`Shard::talking`]).
 //! Every robot's and caregiver's random streams come from its own indexes, so a shard's
 //! share is the bytes the whole run would have made of it.
 
@@ -26,6 +27,8 @@ use thiserror::Error;
 pub struct Shard {
     index: u32,
     count: u32,
+    /// Whether the shards talk while they run (MPI ranks; see [`Shard::talking`]).
+    talk: bool,
 }
 
 /// A shard as stored, before it is checked.
@@ -33,13 +36,16 @@ pub struct Shard {
 struct ShardFields {
     index: u32,
     count: u32,
+    #[serde(default)]
+    talk: bool,
 }
 
 impl TryFrom<ShardFields> for Shard {
     type Error = ShardError;
 
     fn try_from(fields: ShardFields) -> Result<Self, ShardError> {
-        Shard::new(fields.index, fields.count)
+        let shard = Shard::new(fields.index, fields.count)?;
+        Ok(if fields.talk { shard.talking() } else { shard })
     }
 }
 
@@ -72,6 +78,14 @@ impl Part {
     /// The caregivers of each repetition it holds, among those of `setup` (its point's).
     pub fn caregiver_range(&self, setup: &Setup) -> Range<u32> {
         (self.caregivers.clone()).unwrap_or(0..setup.population.caregivers)
+    }
+
+    /// Whether its world talks to the worlds of the rest of its repetition while they run
+    /// (see [`crate::world::Link`]), `setup` being its point's: it holds only some of the
+    /// repetition's caregivers, and robots are re-dealt among them all or contend for their
+    /// shared table.
+    pub fn talks(&self, setup: &Setup) -> bool {
+        self.caregivers.is_some() && crossing(setup).is_some()
     }
 
     /// Robots in all its repetitions, `setup` being its point's.
@@ -158,14 +172,35 @@ pub enum ShardError {
 
 impl Shard {
     /// The whole run: shard 1 of 1.
-    pub const WHOLE: Shard = Shard { index: 1, count: 1 };
+    pub const WHOLE: Shard = Shard {
+        index: 1,
+        count: 1,
+        talk: false,
+    };
 
     /// Shard `index` (1-based) of `count`.
     pub fn new(index: u32, count: u32) -> Result<Self, ShardError> {
         if count == 0 || index == 0 || index > count {
             return Err(ShardError::OutOfRange { index, count });
         }
-        Ok(Self { index, count })
+        Ok(Self {
+            index,
+            count,
+            talk: false,
+        })
+    }
+
+    /// The same shard among shards that talk while they run (MPI ranks): a repetition whose
+    /// robots are re-dealt among its caregivers, or contend for its shared table, can be cut
+    /// among them too, what crosses from one to another being sent at the step it crosses
+    /// (see [`crate::world::Link`]).
+    pub fn talking(self) -> Self {
+        Self { talk: true, ..self }
+    }
+
+    /// Whether the shards talk while they run.
+    pub fn talks(self) -> bool {
+        self.talk
     }
 
     /// I, from 1 to [`Shard::count`].
@@ -191,7 +226,7 @@ impl Shard {
             return Ok(self);
         }
         let (index, count) = (self.index, self.count);
-        if let Some(why) = firsts(setups).find_map(|(_, s)| why_uncut(s)) {
+        if let Some(why) = firsts(setups).find_map(|(_, s)| why_uncut(s, self.talk)) {
             return Err(ShardError::Uncut {
                 index,
                 count,
@@ -216,7 +251,7 @@ impl Shard {
     /// caregivers otherwise (see the module's documentation).
     pub fn parts(self, setups: &[Arc<Setup>]) -> Vec<Part> {
         let cut_reps = units(setups) >= u64::from(self.count)
-            || firsts(setups).any(|(_, s)| why_uncut(s).is_some());
+            || firsts(setups).any(|(_, s)| why_uncut(s, self.talk).is_some());
         if cut_reps {
             self.by_reps(setups)
         } else {
@@ -322,14 +357,23 @@ impl FromStr for Shard {
     }
 }
 
-/// Why the repetitions of `setup` cannot be cut at caregivers, where something in them crosses
-/// from one caregiver's robots to another's; `None` where each caregiver with its robots is a
-/// world of its own.
-fn why_uncut(setup: &Setup) -> Option<&'static str> {
-    let population = &setup.population;
+/// Why the repetitions of `setup` cannot be cut at caregivers among shards that `talk` or
+/// not, where something in them crosses from one caregiver's robots to another's and the
+/// shards cannot send it; `None` where each caregiver with its robots is a world of its own,
+/// or what crosses can be sent.
+fn why_uncut(setup: &Setup, talk: bool) -> Option<&'static str> {
     if setup.generation.is_some() {
         Some("its generations' robots are taught by the robots of a whole earlier repetition")
-    } else if matches!(population.pairing, Pairing::Reshuffle { .. }) {
+    } else {
+        crossing(setup).filter(|_| !talk)
+    }
+}
+
+/// What passes from one caregiver's robots to another's in a repetition of `setup` that
+/// shards that talk can send ([`crate::world::Link`]); `None` where nothing does.
+fn crossing(setup: &Setup) -> Option<&'static str> {
+    let population = &setup.population;
+    if matches!(population.pairing, Pairing::Reshuffle { .. }) {
         Some("its robots are dealt anew among all the caregivers of their repetition (Reshuffle)")
     } else if population.table == TableScope::Shared && population.in_use_steps > 0 {
         Some("its robots contend for the objects of one shared table (in_use_steps)")
@@ -421,7 +465,7 @@ pub(super) mod tests {
 
     #[test]
     fn shards_read_as_i_of_n() {
-        assert_eq!("2/4".parse(), Ok(Shard { index: 2, count: 4 }));
+        assert_eq!("2/4".parse(), Shard::new(2, 4));
         assert_eq!(Shard::new(2, 4).map(|s| s.to_string()), Ok("2/4".into()));
         for bad in ["0/4", "5/4", "1/0"] {
             assert!(matches!(
@@ -440,8 +484,8 @@ pub(super) mod tests {
         assert!(postcard::from_bytes::<Shard>(&stored).is_err());
         let good = postcard::to_allocvec(&Shard::new(2, 3).unwrap()).unwrap();
         assert_eq!(
-            postcard::from_bytes::<Shard>(&good),
-            Ok(Shard { index: 2, count: 3 })
+            postcard::from_bytes::<Shard>(&good).ok(),
+            Shard::new(2, 3).ok()
         );
     }
 

@@ -5,7 +5,7 @@
 //! stretch begins; a world that has ended keeps its results. Worlds run the same steps as in
 //! [`super::run_points`], so the results are the same bytes.
 
-use super::{Batch, Finished, Part, Shard, WorldResults, gather, jobs, pool};
+use super::{Batch, Finished, Links, Part, Shard, WorldResults, gather, jobs, pool};
 use crate::scenario::Setup;
 use crate::world::{RestoreError, WorldState, WorldView};
 use rayon::prelude::*;
@@ -172,7 +172,7 @@ pub struct Stretches<'a, E> {
 /// dealt out (worlds that had ended in `from` are not heard of again).
 pub fn run_in_stretches<E: std::error::Error + 'static>(
     setups: &[Arc<Setup>],
-    shard: Shard,
+    (shard, links): (Shard, Links),
     threads: usize,
     from: Option<&ExperimentState>,
     stretches: Stretches<E>,
@@ -188,7 +188,13 @@ pub fn run_in_stretches<E: std::error::Error + 'static>(
             plan = jobs(setups, shard, pool.current_num_threads() as u32);
             worlds = pool.install(|| {
                 (plan.par_iter())
-                    .map(|part| Job::Running(Box::new(Batch::of(setups[part.point].clone(), part))))
+                    .map(|part| {
+                        let batch = Batch::of(setups[part.point].clone(), part);
+                        Job::Running(Box::new(match links(part) {
+                            Some(link) => batch.linked(link),
+                            None => batch,
+                        }))
+                    })
                     .collect()
             });
             step = 0;
@@ -215,6 +221,10 @@ pub fn run_in_stretches<E: std::error::Error + 'static>(
                             Progress::Done(results) => Ok(Job::Done(results.clone())),
                             Progress::Running(world) => {
                                 Batch::restore(setups[j.point].clone(), j.condition, world)
+                                    .map(|batch| match links(&j.part()) {
+                                        Some(link) => batch.linked(link),
+                                        None => batch,
+                                    })
                                     .map(|batch| Job::Running(Box::new(batch)))
                                     .map_err(|source| (job, source))
                             }

@@ -5,7 +5,10 @@ use super::setup::{BodySetup, CaregiverParams, Setup};
 use super::{MemoryScope, Robot, VerbModel};
 use crate::caregiver::PresenceSchedule;
 use crate::lexicon::Gesture;
+use crate::rng::{Role, stream};
+use rand::seq::SliceRandom;
 use serde::Serialize;
+use std::ops::Range;
 
 /// A population's groups: every robot index of a repetition is in one robot group, every
 /// caregiver index in one caregiver group, and each robot group is attended by one caregiver
@@ -211,6 +214,42 @@ impl Setup {
         let total = carers.attends.iter().map(|&r| g.robots[r].count).sum();
         let slot = before + robot - group.first;
         carers.first + attended_by(slot, total, carers.count) as u32
+    }
+}
+
+impl Setup {
+    /// Who attends whom from step `step` of repetition `rep` of the condition of key `key`,
+    /// where the scenario re-deals its robots then ([`super::Pairing::Reshuffle`]): each
+    /// caregiver group's robots (all of the repetition's without groups), in an order shuffled
+    /// by the repetition's pairing stream for this step, dealt to its caregivers in even
+    /// blocks, one group after another on the same stream. Pairs of (robot, caregiver)
+    /// indexes, in the order dealt.
+    pub fn deal(&self, key: u64, rep: u32, step: u32) -> Vec<(u32, u32)> {
+        let mut rng = stream(self.seed, key, rep, Role::Pairing, step);
+        // The robots dealt among each range of caregivers.
+        let deals: Vec<(Vec<usize>, Range<u32>)> = match &self.groups {
+            None => vec![(
+                (0..self.population.robots as usize).collect(),
+                0..self.population.caregivers,
+            )],
+            Some(groups) => (0..groups.caregivers.len())
+                .map(|g| {
+                    let carers = &groups.caregivers[g];
+                    let wards = groups.wards(g).map(|r| r as usize).collect();
+                    (wards, carers.first..carers.first + carers.count)
+                })
+                .collect(),
+        };
+        let mut dealt = Vec::with_capacity(self.population.robots as usize);
+        for (mut order, carers) in deals {
+            order.shuffle(&mut rng);
+            let (count, carers_count) = (order.len() as u32, carers.len() as u32);
+            dealt.extend(order.iter().enumerate().map(|(slot, &robot)| {
+                let carer = carers.start + attended_by(slot as u32, count, carers_count) as u32;
+                (robot as u32, carer)
+            }));
+        }
+        dealt
     }
 }
 

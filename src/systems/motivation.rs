@@ -1,31 +1,28 @@
 //! Motivation stage: the clock, who attends whom, the caregivers' presence, the robots' needs.
 
 use crate::motivation::draw_need;
-use crate::rng::{Role, stream};
-use crate::scenario::attended_by;
 use crate::world::{
-    Attendance, CaredBy, CaregiverId, Clock, Feedback, Motivation, RobotId, Rules, Stream,
-    Threading,
+    Attendance, CaredBy, CaregiverId, Clock, Feedback, History, Link, Migrant, Motivation,
+    ObjectId, RobotId, Rules, Stream, Threading, emigrate, immigrate,
 };
 use bevy_ecs::prelude::*;
-use rand::seq::SliceRandom;
-use std::ops::Range;
 
 /// Advances the common clock to the next iteration.
 pub fn advance_clock(mut clock: ResMut<Clock>) {
     clock.0 += 1;
 }
 
-/// Population extension, at the steps [`super::redeal_due`] picks: each repetition's robots,
-/// in an order shuffled by the repetition's pairing stream for this step, are dealt to its
-/// caregivers again in even blocks; in a population with groups, each caregiver group's
-/// robots among its caregivers, one group after another on the same stream. The result does
-/// not depend on the order of the entities.
+/// Population extension, at the steps [`super::redeal_due`] picks: each repetition's robots
+/// are dealt to its caregivers anew (see [`crate::scenario::Setup::deal`]), and each
+/// caregiver serves its robots in the order they were dealt. In a repetition cut among
+/// processes ([`Link`]), a robot dealt to a caregiver another process holds moves there with
+/// all its state. The result does not depend on the order of the entities.
 pub fn redeal(world: &mut World) {
     let rules = world.resource::<Rules>().clone();
     let setup = &rules.setup;
     let step = world.resource::<Clock>().0;
     let key = setup.conditions[rules.condition].key;
+    let link = world.get_resource::<Link>().cloned();
     let mut robots: Vec<(RobotId, Entity)> = world
         .query::<(&RobotId, Entity)>()
         .iter(world)
@@ -38,36 +35,90 @@ pub fn redeal(world: &mut World) {
         .map(|(id, e)| (*id, e))
         .collect();
     caregivers.sort();
-    for rep_robots in robots.chunk_by(|a, b| a.0.rep == b.0.rep) {
-        let rep = rep_robots[0].0.rep;
-        let rep_caregivers: Vec<Entity> = caregivers
-            .iter()
-            .filter(|(id, _)| id.rep == rep)
-            .map(|&(_, e)| e)
-            .collect();
-        let mut rng = stream(setup.seed, key, rep, Role::Pairing, step);
-        // The robots (by index) dealt among each range of caregivers.
-        let deals: Vec<(Vec<usize>, Range<usize>)> = match &setup.groups {
-            None => vec![((0..rep_robots.len()).collect(), 0..rep_caregivers.len())],
-            Some(groups) => (0..groups.caregivers.len())
-                .map(|g| {
-                    let carers = &groups.caregivers[g];
-                    let first = carers.first as usize;
-                    let wards = groups.wards(g).map(|r| r as usize).collect();
-                    (wards, first..first + carers.count as usize)
-                })
-                .collect(),
+    let mut reps: Vec<u32> = caregivers.iter().map(|(id, _)| id.rep).collect();
+    reps.dedup();
+    for rep in reps {
+        let dealt = setup.deal(key, rep, step);
+        if let Some(link) = &link {
+            cross(world, link, rep, &dealt, &mut robots, &caregivers);
+        }
+        let robot = |index| {
+            let id = RobotId { rep, index };
+            let at = robots.binary_search_by_key(&id, |&(id, _)| id).ok()?;
+            Some(robots[at].1)
         };
-        for (mut order, carers) in deals {
-            order.shuffle(&mut rng);
-            let (count, carers_count) = (order.len() as u32, carers.len() as u32);
-            for (slot, &k) in order.iter().enumerate() {
-                let caregiver =
-                    rep_caregivers[carers.start + attended_by(slot as u32, count, carers_count)];
-                world.entity_mut(rep_robots[k].1).insert(CaredBy(caregiver));
+        let caregiver = |index| {
+            let id = CaregiverId { rep, index };
+            let at = caregivers.binary_search_by_key(&id, |&(id, _)| id).ok()?;
+            Some(caregivers[at].1)
+        };
+        for &(r, c) in &dealt {
+            if let (Some(r), Some(c)) = (robot(r), caregiver(c)) {
+                world.entity_mut(r).insert(CaredBy(c));
             }
         }
     }
+}
+
+/// Sends this process's robots of repetition `rep` that `dealt` gives to another member's
+/// caregivers to that member, and takes in the robots dealt to its own caregivers from the
+/// others; `robots` (sorted) follows.
+fn cross(
+    world: &mut World,
+    link: &Link,
+    rep: u32,
+    dealt: &[(u32, u32)],
+    robots: &mut Vec<(RobotId, Entity)>,
+    caregivers: &[(CaregiverId, Entity)],
+) {
+    let me = link.crossing.member();
+    let mut outgoing: Vec<Vec<Migrant>> = link.held.iter().map(|_| Vec::new()).collect();
+    let mut carer_of = vec![0; dealt.len()];
+    for &(r, c) in dealt {
+        carer_of[r as usize] = c;
+        let holder = link.holder(c);
+        let id = RobotId { rep, index: r };
+        if let (true, Ok(at)) = (
+            holder != me,
+            robots.binary_search_by_key(&id, |&(id, _)| id),
+        ) {
+            outgoing[holder].push(emigrate(world, robots[at].1));
+        }
+    }
+    robots.retain(|&(_, e)| world.get_entity(e).is_ok());
+    let outgoing = (outgoing.iter())
+        .map(|m| postcard::to_allocvec(m).expect("robots always serialize"))
+        .collect();
+    let arrived = link.crossing.exchange(outgoing);
+    let mut shared: Vec<(u8, Entity)> = world
+        .query::<(&ObjectId, Entity)>()
+        .iter(world)
+        .filter(|(id, _)| id.rep == rep && id.owner.is_none())
+        .map(|(id, e)| (id.index, e))
+        .collect();
+    shared.sort();
+    let shared: Vec<Entity> = shared.into_iter().map(|(_, e)| e).collect();
+    let iterations = world.resource::<Rules>().setup.iterations as usize;
+    for bytes in arrived {
+        let migrants: Vec<Migrant> =
+            postcard::from_bytes(&bytes).expect("another process's robots decode");
+        for migrant in migrants {
+            let id = migrant.robot.id;
+            let carer = CaregiverId {
+                rep,
+                index: carer_of[id.index as usize],
+            };
+            let at = caregivers.binary_search_by_key(&carer, |&(id, _)| id);
+            let caregiver = caregivers[at.expect("dealt to a caregiver held here")].1;
+            let robot = immigrate(world, migrant, caregiver, &shared);
+            if let Some(mut history) = world.get_mut::<History>(robot) {
+                let len = history.0.len();
+                history.0.reserve_exact(iterations.saturating_sub(len));
+            }
+            robots.push((id, robot));
+        }
+    }
+    robots.sort();
 }
 
 /// Sets each caregiver's presence from its schedule.

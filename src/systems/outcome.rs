@@ -4,24 +4,28 @@
 use super::caregiver::virtual_caregiver;
 use crate::caregiver::{Caregiving, Stimulus};
 use crate::expression::Feeling;
+use crate::scenario::TableScope;
 use crate::world::{
-    Attempt, Attendance, Attention, CaregiverId, Clock, Exchange, Feedback, InUse, Mind,
-    Motivation, RobotId, Rules, Surroundings, Threading, Tutor, Wards,
+    Attempt, Attendance, Attention, CaregiverId, Clock, Exchange, Feedback, InUse, Link, Mind,
+    Motivation, ObjectId, RobotId, Rules, Surroundings, Threading, Tutor, Wards, pack, unpack,
 };
 use bevy_ecs::prelude::*;
 
 /// Population extension, where objects a robot obtains leave its table (see
 /// [`super::objects_leave_table`]): each object taken or handed over this step goes to the
 /// robot with the lowest id among those after it, and is off the table for `in_use_steps`
-/// steps. The outcome does not depend on the order robots are visited in.
+/// steps. The outcome does not depend on the order robots are visited in; in a repetition
+/// cut among processes ([`Link`]), the shared table's claims are the strongest of any
+/// process's robots.
 pub fn claim_objects(
     rules: Res<Rules>,
     clock: Res<Clock>,
-    mut objects: Query<&mut InUse>,
-    robots: Query<(Entity, &RobotId, &Surroundings, &Attempt, &Exchange)>,
+    link: Option<Res<Link>>,
+    mut objects: Query<(&ObjectId, &mut InUse)>,
+    robots: Query<(&RobotId, &Surroundings, &Attempt, &Exchange)>,
 ) {
-    for (robot, id, surroundings, attempt, exchange) in &robots {
-        let Some(mut in_use) = exchange
+    for (id, surroundings, attempt, exchange) in &robots {
+        let Some((_, mut in_use)) = exchange
             .given
             .or(attempt.taken)
             .and_then(|o| surroundings.0.get(usize::from(o)))
@@ -29,14 +33,31 @@ pub fn claim_objects(
         else {
             continue;
         };
-        if in_use.claim.is_none_or(|(best, _)| *id < best) {
-            in_use.claim = Some((*id, robot));
+        if in_use.claim.is_none_or(|best| *id < best) {
+            in_use.claim = Some(*id);
+        }
+    }
+    if let Some(link) = link
+        && rules.setup.population.table == TableScope::Shared
+    {
+        // The shared table's objects, in object-index order: the same at every process.
+        let mut table: Vec<(u8, Mut<InUse>)> = (objects.iter_mut())
+            .filter(|(id, _)| id.owner.is_none())
+            .map(|(id, in_use)| (id.index, in_use))
+            .collect();
+        table.sort_by_key(|(index, _)| *index);
+        let mut claims: Vec<u64> = (table.iter())
+            .map(|(_, in_use)| in_use.claim.map_or(u64::MAX, pack))
+            .collect();
+        link.strongest(&mut claims);
+        for ((_, in_use), claim) in table.iter_mut().zip(claims) {
+            in_use.bypass_change_detection().claim = (claim != u64::MAX).then(|| unpack(claim));
         }
     }
     let until = clock.0 + rules.setup.population.in_use_steps;
-    for mut in_use in &mut objects {
+    for (_, mut in_use) in &mut objects {
         let in_use = in_use.bypass_change_detection();
-        if let Some((_, winner)) = in_use.claim.take() {
+        if let Some(winner) = in_use.claim.take() {
             in_use.by = Some(winner);
             in_use.until = until;
         }
@@ -52,7 +73,6 @@ pub fn settle(
     clock: Res<Clock>,
     objects: Query<&InUse>,
     mut robots: Query<(
-        Entity,
         &RobotId,
         &Motivation,
         &Surroundings,
@@ -65,7 +85,6 @@ pub fn settle(
     // Only where objects leave the table can another robot have got one first.
     let contested = setup.population.in_use_steps > 0;
     each!(threading, robots, |(
-        robot,
         id,
         motivation,
         surroundings,
@@ -83,7 +102,7 @@ pub fn settle(
             !contested
                 || surroundings.0.get(usize::from(o)).is_none_or(|&o| {
                     (objects.get(o).ok())
-                        .is_none_or(|in_use| in_use.until <= clock.0 || in_use.by == Some(robot))
+                        .is_none_or(|in_use| in_use.until <= clock.0 || in_use.by == Some(*id))
                 })
         });
         let satisfied = match (obtained, motivation.active) {

@@ -322,13 +322,13 @@ pub struct Affords(pub u8);
 /// Who has an object off the table, and until when.
 #[derive(Component, Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct InUse {
-    /// The robot that has it.
-    pub by: Option<Entity>,
+    /// The robot that has it (by id: it may be another process's, see [`super::Link`]).
+    pub by: Option<RobotId>,
     /// First step at which it is back on the table.
     pub until: u32,
     /// This step's strongest claim on it (the lowest robot id wins), cleared by the same
     /// system once the object has gone to it.
-    pub claim: Option<(RobotId, Entity)>,
+    pub claim: Option<RobotId>,
 }
 
 /// Where an object stands now: at its home, where a gesture left it, or where physics did.

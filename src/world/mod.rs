@@ -3,12 +3,14 @@
 //! schedule that runs a world is in [`crate::systems`].
 
 mod components;
+mod crossing;
 mod restore;
 mod robot;
 mod snapshot;
 mod spawn;
 
 pub use components::*;
+pub use crossing::{Crossing, Link, Migrant, emigrate, immigrate, pack, unpack};
 pub use restore::{RestoreError, restore};
 pub use robot::{RobotState, RobotStateRef, spawn_robot};
 pub use snapshot::{

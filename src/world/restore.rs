@@ -158,14 +158,6 @@ fn check_links(
             return dangling("a need's robot", n.need_of.0);
         }
     }
-    for o in &state.objects {
-        if let Some(e) = o.in_use.by.filter(|&e| !is(e, robot)) {
-            return dangling("an object's user", e);
-        }
-        if let Some((_, e)) = o.in_use.claim.filter(|&(_, e)| !is(e, robot)) {
-            return dangling("a claim on an object", e);
-        }
-    }
     // Each caregiver's wards are the robots that name it, each once.
     let mut named: Vec<(u32, u32)> = (state.robots.iter())
         .map(|r| (r.cared_by.0.index_u32(), r.entity.index_u32()))

@@ -1,22 +1,29 @@
 //! The ranks of an MPI run and what passes between them. At the start: the ranks on each
 //! node (a communicator split), then whether every rank can start (an all-reduce of one byte,
-//! rank 0's byte broadcast, a barrier). At the end, each rank's worlds to rank 0: their
-//! postcard encoding, one gathered length (with the work done before a resume) per rank, then
-//! the bytes point to point in messages of at most [`CHUNK`] bytes, since MPI counts are
-//! 32-bit. Rank 0 says on stderr how long it waited for the others and how long their
-//! results took to arrive.
+//! rank 0's byte broadcast, a barrier), then one communicator for each repetition cut among
+//! ranks whose robots meet across them (see [`Talk`]). At the end, each rank's worlds to rank
+//! 0: their postcard encoding, one gathered length (with the work done before a resume) per
+//! rank, then the bytes point to point in messages of at most [`CHUNK`] bytes, since MPI
+//! counts are 32-bit. Rank 0 says on stderr how long it waited for the others and how long
+//! their results took to arrive.
 
 use crate::cli::play;
 use crate::cli::run::{self, Job, Peers};
 use crate::error::Error;
-use crate::experiment::{self, PlacedWorld, Shard, ShardError};
-use mpi::Threading;
+use crate::experiment::{self, Part, PlacedWorld, Shard, ShardError};
+use crate::scenario::{Pairing, Setup};
+use crate::world::{Crossing, Link};
 use mpi::collective::SystemOperation;
+use mpi::datatype::{Partition, PartitionMut};
 use mpi::environment::Universe;
-use mpi::topology::SimpleCommunicator;
+use mpi::topology::{Color, SimpleCommunicator};
 use mpi::traits::*;
+use mpi::{Count, Threading};
 use std::cell::Cell;
+use std::collections::BTreeMap;
+use std::ops::Range;
 use std::path::PathBuf;
+use std::sync::Arc;
 use std::time::Instant;
 
 /// Most bytes in one message.
@@ -31,6 +38,9 @@ pub struct Cluster {
     threads: usize,
     /// Whether the ranks have agreed on starting the run (see [`Cluster::agree`]).
     agreed: Cell<bool>,
+    /// Whether MPI lets every thread call it (`MPI_THREAD_MULTIPLE`), as worlds that talk
+    /// across ranks need: a rank's worlds run on several threads.
+    any_thread: bool,
 }
 
 impl Cluster {
@@ -40,7 +50,8 @@ impl Cluster {
         let Some(launched) = super::launched() else {
             return Ok(None);
         };
-        let Some((universe, _)) = mpi::initialize_with_threading(Threading::Funneled) else {
+        let Some((universe, threading)) = mpi::initialize_with_threading(Threading::Multiple)
+        else {
             return Ok(None);
         };
         let world = universe.world();
@@ -58,6 +69,7 @@ impl Cluster {
             size,
             threads: threads_per_rank(on_node),
             agreed: Cell::new(false),
+            any_thread: threading == Threading::Multiple,
         }))
     }
 
@@ -101,7 +113,8 @@ impl Cluster {
             _ => None,
         });
         self.agree(refusal.as_ref())?;
-        self.play(job)
+        let links = self.links(&run::setups(&job.points));
+        self.play(job, &links)
     }
 
     /// Goes on with this rank's share of the MPI run in `dir` from its last complete
@@ -141,16 +154,19 @@ impl Cluster {
         if rank == 0 {
             eprintln!("{resuming}");
         }
-        self.play(job)
+        let links = self.links(&run::setups(&job.points));
+        self.play(job, &links)
     }
 
-    /// Plays this rank's share of `job` once the ranks have agreed to start.
-    fn play(&self, job: Job) -> Result<(), Error> {
+    /// Plays this rank's share of `job` once the ranks have agreed to start, its worlds that
+    /// hold part of a repetition linked by `links`.
+    fn play(&self, job: Job, links: &Links) -> Result<(), Error> {
         let world = self.universe.world();
+        let linked = |part: &Part| links.get(&key(part)).cloned();
         let done = match (self.size, self.rank) {
-            (1, _) => run::execute(job, None),
-            (_, 0) => run::execute(job, Some(&Gather { world: &world })),
-            (_, rank) => serve(&world, rank as u32, job),
+            (1, _) => run::execute(job, None, &linked),
+            (_, 0) => run::execute(job, Some(&Gather { world: &world }), &linked),
+            (_, rank) => serve(&world, rank as u32, job, &linked),
         };
         if let Err(e) = done {
             eprintln!("rank {}: {e}", self.rank);
@@ -161,10 +177,57 @@ impl Cluster {
 
     /// This rank's share of a run of `setups`, where the run can be shared among the ranks
     /// (the whole run otherwise: [`Cluster::execute`] refuses it).
-    pub fn share_of(&self, setups: &[std::sync::Arc<crate::scenario::Setup>]) -> Shard {
-        (Shard::new(self.rank as u32 + 1, self.size as u32))
+    pub fn share_of(&self, setups: &[Arc<Setup>]) -> Shard {
+        (self.shard())
             .and_then(|s| s.fitting(setups))
             .unwrap_or(Shard::WHOLE)
+    }
+
+    /// This rank's shard of the run.
+    fn shard(&self) -> Result<Shard, ShardError> {
+        Shard::new(self.rank as u32 + 1, self.size as u32).map(Shard::talking)
+    }
+
+    /// The parts of a run of `setups` that talk across ranks, by repetition, in the run's
+    /// order: for each, the ranks that hold its parts and their caregivers, in rank order.
+    fn talking_parts(&self, setups: &[Arc<Setup>]) -> BTreeMap<Key, Vec<(i32, Range<u32>)>> {
+        let mut talking: BTreeMap<Key, Vec<(i32, Range<u32>)>> = BTreeMap::new();
+        for rank in 0..self.size {
+            let Ok(shard) = Shard::new(rank as u32 + 1, self.size as u32) else {
+                continue;
+            };
+            for part in shard.talking().parts(setups) {
+                if let (true, Some(carers)) = (part.talks(&setups[part.point]), &part.caregivers) {
+                    talking
+                        .entry(key(&part))
+                        .or_default()
+                        .push((rank, carers.clone()));
+                }
+            }
+        }
+        talking
+    }
+
+    /// One communicator for each repetition of a run of `setups` cut among ranks whose robots
+    /// meet across them, made by every rank in the same order (a split of the world's ranks
+    /// each): the links of this rank's worlds that hold a part of one.
+    fn links(&self, setups: &[Arc<Setup>]) -> Links {
+        let world = self.universe.world();
+        let mut links = Links::new();
+        for (key, holders) in self.talking_parts(setups) {
+            let mine = holders.iter().any(|&(rank, _)| rank == self.rank);
+            let color = if mine {
+                Color::with_value(0)
+            } else {
+                Color::undefined()
+            };
+            if let Some(comm) = world.split_by_color(color) {
+                let held = holders.into_iter().map(|(_, carers)| carers).collect();
+                let crossing: Arc<dyn Crossing> = Arc::new(Talk { comm });
+                links.insert(key, Link { crossing, held });
+            }
+        }
+        links
     }
 
     /// Gives `job` this rank's share of the run and its threads; refused where the run
@@ -181,7 +244,7 @@ impl Cluster {
             ));
         }
         let setups = run::setups(&job.points);
-        job.shard = (Shard::new(self.rank as u32 + 1, self.size as u32))
+        job.shard = (self.shard())
             .and_then(|s| s.fitting(&setups))
             .map_err(|e| match e {
                 ShardError::TooMany {
@@ -203,6 +266,29 @@ impl Cluster {
                 )),
                 e => Error::Usage(e.to_string()),
             })?;
+        let talking = self.talking_parts(&setups);
+        if !talking.is_empty() && !self.any_thread {
+            return Err(Error::Usage(
+                "this run's repetitions are cut among the ranks, and their robots meet across \
+                 them, which needs an MPI that lets every thread call it (MPI_THREAD_MULTIPLE): \
+                 this one does not"
+                    .into(),
+            ));
+        }
+        let moves = |key: &Key| {
+            let pairing = setups[key.0].population.pairing;
+            matches!(pairing, Pairing::Reshuffle { .. })
+        };
+        let checkpoints = job.spec.as_ref().is_some_and(|s| s.every.is_some());
+        if checkpoints && talking.keys().any(moves) {
+            return Err(Error::Usage(
+                "--checkpoint-every: the repetitions of this run are cut among the ranks, and \
+                 their robots move from rank to rank as they are dealt anew (Reshuffle), which \
+                 checkpoints do not hold yet; leave out --checkpoint-every, or start at most as \
+                 many ranks as the run has repetitions"
+                    .into(),
+            ));
+        }
         if let Some(spec) = &mut job.spec {
             (spec.shard, spec.ranks) = (job.shard, true);
         }
@@ -237,7 +323,12 @@ fn cpus_in(list: &str) -> Option<usize> {
 /// Rank `rank` (not 0): runs its share, checkpointing into its own folder where the run
 /// checkpoints, and sends rank 0 its worlds, with the robot-iterations it had made before the
 /// checkpoint it resumed from.
-fn serve(world: &SimpleCommunicator, rank: u32, job: Job) -> Result<(), Error> {
+fn serve(
+    world: &SimpleCommunicator,
+    rank: u32,
+    job: Job,
+    links: experiment::Links,
+) -> Result<(), Error> {
     let setups = run::setups(&job.points);
     let share = play::Share {
         spec: job.spec.as_ref(),
@@ -246,7 +337,8 @@ fn serve(world: &SimpleCommunicator, rank: u32, job: Job) -> Result<(), Error> {
         // Rank 0 alone writes runs.jsonl.
         log: &|| Ok((0, 0)),
     };
-    let results = play::play(&setups, job.shard, job.threads, share, &|_| (), &|_| ())?;
+    let shard = (job.shard, links);
+    let results = play::play(&setups, shard, job.threads, share, &|_| (), &|_| ())?;
     let done = job.from.as_ref().map_or(0, |f| run::done_in(&f.state).0);
     let worlds = experiment::worlds_of(job.shard, &setups, results);
     let bytes = postcard::to_allocvec(&worlds).expect("results always serialize");
@@ -256,6 +348,98 @@ fn serve(world: &SimpleCommunicator, rank: u32, job: Job) -> Result<(), Error> {
         root.send(chunk);
     }
     Ok(())
+}
+
+/// A repetition by point, condition and repetition.
+type Key = (usize, usize, u32);
+
+/// The key of the repetition `part` plays (of its first one).
+fn key(part: &Part) -> Key {
+    (part.point, part.condition, part.reps.start)
+}
+
+/// The links of a rank's worlds that hold part of a repetition, by repetition.
+type Links = BTreeMap<Key, Link>;
+
+/// The ranks that hold parts of one repetition, as its worlds' [`Crossing`]: collectives on
+/// their own communicator, member m being its rank m (the ranks in world order, as their
+/// caregivers are). Per step, every world of the repetition makes one all-reduce of 8 bytes
+/// (the robot-iterations made); where objects are contested on the shared table, one of 8
+/// bytes per object (the strongest claims); and where robots are re-dealt, at those steps, an
+/// all-to-all of 8 bytes per member (the lengths), then one of the robots that move (their
+/// postcard encoding, in rounds of at most [`CHUNK`] bytes in all).
+struct Talk {
+    comm: SimpleCommunicator,
+}
+
+// SAFETY: MPI was started with MPI_THREAD_MULTIPLE (`Cluster::share` refuses worlds that talk
+// otherwise), under which any thread may call MPI on a communicator. Each repetition's
+// communicator is used by the one world that holds its part on this rank, one step at a
+// time, so no two calls on it overlap.
+unsafe impl Send for Talk {}
+// SAFETY: as for `Send`: calls through a shared reference come from one thread at a time.
+unsafe impl Sync for Talk {}
+
+impl Crossing for Talk {
+    fn member(&self) -> usize {
+        self.comm.rank() as usize
+    }
+
+    fn min(&self, values: &mut [u64]) {
+        let mine = values.to_vec();
+        (self.comm).all_reduce_into(&mine[..], values, SystemOperation::min());
+    }
+
+    fn sum(&self, value: u64) -> u64 {
+        let mut all = 0u64;
+        (self.comm).all_reduce_into(&value, &mut all, SystemOperation::sum());
+        all
+    }
+
+    fn exchange(&self, outgoing: Vec<Vec<u8>>) -> Vec<Vec<u8>> {
+        let members = outgoing.len();
+        let lengths: Vec<u64> = outgoing.iter().map(|m| m.len() as u64).collect();
+        let mut incoming = vec![0u64; members];
+        (self.comm).all_to_all_into(&lengths[..], &mut incoming[..]);
+        // In rounds of at most CHUNK bytes sent or received in all, since MPI counts and
+        // displacements are 32-bit.
+        let piece = (CHUNK / members.max(1)) as u64;
+        let most = lengths.iter().chain(&incoming).max().copied().unwrap_or(0);
+        let mut rounds = 0u64;
+        (self.comm).all_reduce_into(&most.div_ceil(piece), &mut rounds, SystemOperation::max());
+        let mut received: Vec<Vec<u8>> = (incoming.iter())
+            .map(|&n| Vec::with_capacity(n as usize))
+            .collect();
+        let cut = |round: u64, length: u64| {
+            let start = (round * piece).min(length) as usize;
+            start..((round + 1) * piece).min(length) as usize
+        };
+        for round in 0..rounds {
+            let sent: Vec<&[u8]> = (outgoing.iter())
+                .map(|m| &m[cut(round, m.len() as u64)])
+                .collect();
+            let send_counts: Vec<Count> = sent.iter().map(|m| m.len() as Count).collect();
+            let recv_counts: Vec<Count> = (incoming.iter())
+                .map(|&n| cut(round, n).len() as Count)
+                .collect();
+            let starts = |counts: &[Count]| -> Vec<Count> {
+                (counts.iter())
+                    .scan(0, |at, &n| Some(std::mem::replace(at, *at + n)))
+                    .collect()
+            };
+            let (send_displs, recv_displs) = (starts(&send_counts), starts(&recv_counts));
+            let bytes: Vec<u8> = sent.concat();
+            let total = recv_counts.iter().map(|&n| n as usize).sum();
+            let mut into = vec![0u8; total];
+            let from = Partition::new(&bytes[..], &send_counts[..], &send_displs[..]);
+            let mut to = PartitionMut::new(&mut into[..], &recv_counts[..], &recv_displs[..]);
+            self.comm.all_to_all_varcount_into(&from, &mut to);
+            for (m, (&at, &n)) in recv_displs.iter().zip(&recv_counts).enumerate() {
+                received[m].extend_from_slice(&into[at as usize..(at + n) as usize]);
+            }
+        }
+        received
+    }
 }
 
 /// Rank 0's view of the others.
