@@ -3,7 +3,7 @@
 use crate::motivation::draw_need;
 use crate::world::{
     Attendance, CaredBy, CaregiverId, Clock, Feedback, History, Link, Migrant, Motivation,
-    ObjectId, RobotId, Rules, Stream, Threading, emigrate, immigrate,
+    ObjectId, RobotData, RobotId, Rules, Stream, Threading, emigrate, immigrate,
 };
 use bevy_ecs::prelude::*;
 
@@ -74,6 +74,7 @@ fn cross(
     let me = link.crossing.member();
     let mut outgoing: Vec<Vec<Migrant>> = link.held.iter().map(|_| Vec::new()).collect();
     let mut carer_of = vec![0; dealt.len()];
+    let mut query = world.query::<RobotData>();
     for &(r, c) in dealt {
         carer_of[r as usize] = c;
         let holder = link.holder(c);
@@ -82,7 +83,7 @@ fn cross(
             holder != me,
             robots.binary_search_by_key(&id, |&(id, _)| id),
         ) {
-            outgoing[holder].push(emigrate(world, robots[at].1));
+            outgoing[holder].push(emigrate(world, &mut query, robots[at].1));
         }
     }
     robots.retain(|&(_, e)| world.get_entity(e).is_ok());

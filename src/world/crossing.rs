@@ -74,10 +74,10 @@ pub struct Migrant {
     pub objects: Vec<ObjectState>,
 }
 
-/// Takes robot `robot` out of `world` with its needs and its own table, and returns them.
-pub fn emigrate(world: &mut World, robot: Entity) -> Migrant {
-    let mut query = world.query::<RobotData>();
-    let state = RobotStateRef::from_item(query.get(world, robot).expect("a robot")).to_state();
+/// Takes robot `robot` out of `world` with its needs and its own table, and returns them;
+/// `robots` is a query of the world's robots.
+pub fn emigrate(world: &mut World, robots: &mut QueryState<RobotData>, robot: Entity) -> Migrant {
+    let state = RobotStateRef::from_item(robots.get(world, robot).expect("a robot")).to_state();
     let needs: Vec<Entity> =
         (world.get::<Needs>(robot)).map_or_else(Vec::new, |n| n.collection().clone());
     let needs: Vec<NeedState> = (needs.iter())

@@ -12,7 +12,7 @@ mod spawn;
 pub use components::*;
 pub use crossing::{Crossing, Link, Migrant, emigrate, immigrate, pack, unpack};
 pub use restore::{RestoreError, restore};
-pub use robot::{RobotState, RobotStateRef, spawn_robot};
+pub use robot::{RobotData, RobotState, RobotStateRef, spawn_robot};
 pub use snapshot::{
     CaregiverState, NeedState, ObjectState, RobotSlice, Robots, WorldState, WorldView, snapshot,
     view,

@@ -24,6 +24,7 @@ use std::collections::BTreeMap;
 use std::ops::Range;
 use std::path::PathBuf;
 use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
 /// Most bytes in one message.
@@ -162,7 +163,12 @@ impl Cluster {
     /// hold part of a repetition linked by `links`.
     fn play(&self, job: Job, links: &Links) -> Result<(), Error> {
         let world = self.universe.world();
-        let linked = |part: &Part| links.get(&key(part)).cloned();
+        let linked = |part: &Part| {
+            let (talk, held) = links.get(&key(part))?;
+            let crossing: Arc<dyn Crossing> = talk.clone();
+            let held = held.clone();
+            Some(Link { crossing, held })
+        };
         let done = match (self.size, self.rank) {
             (1, _) => run::execute(job, None, &linked),
             (_, 0) => run::execute(job, Some(&Gather { world: &world }), &linked),
@@ -171,6 +177,18 @@ impl Cluster {
         if let Err(e) = done {
             eprintln!("rank {}: {e}", self.rank);
             world.abort(i32::from(e.exit_code()));
+        }
+        if let (0, false) = (self.rank, links.is_empty()) {
+            let talks = links.values().map(|(talk, _)| talk);
+            let (calls, bytes, nanos) = talks.fold((0, 0, 0), |(c, b, n), talk| {
+                let (calls, bytes, nanos) = talk.spent();
+                (c + calls, b + bytes, n + nanos)
+            });
+            eprintln!(
+                "rank 0: {calls} collective calls with the ranks that share its repetitions, \
+                 {bytes} bytes of robots sent, {:.3} s in them (waiting for the others included)",
+                nanos as f64 * 1e-9
+            );
         }
         Ok(())
     }
@@ -223,8 +241,7 @@ impl Cluster {
             };
             if let Some(comm) = world.split_by_color(color) {
                 let held = holders.into_iter().map(|(_, carers)| carers).collect();
-                let crossing: Arc<dyn Crossing> = Arc::new(Talk { comm });
-                links.insert(key, Link { crossing, held });
+                links.insert(key, (Arc::new(Talk::new(comm)), held));
             }
         }
         links
@@ -358,8 +375,9 @@ fn key(part: &Part) -> Key {
     (part.point, part.condition, part.reps.start)
 }
 
-/// The links of a rank's worlds that hold part of a repetition, by repetition.
-type Links = BTreeMap<Key, Link>;
+/// The links of a rank's worlds that hold part of a repetition, by repetition: the ranks
+/// that share it and the caregivers each holds.
+type Links = BTreeMap<Key, (Arc<Talk>, Vec<Range<u32>>)>;
 
 /// The ranks that hold parts of one repetition, as its worlds' [`Crossing`]: collectives on
 /// their own communicator, member m being its rank m (the ranks in world order, as their
@@ -370,6 +388,39 @@ type Links = BTreeMap<Key, Link>;
 /// postcard encoding, in rounds of at most [`CHUNK`] bytes in all).
 struct Talk {
     comm: SimpleCommunicator,
+    /// Calls made.
+    calls: AtomicU64,
+    /// Bytes of robots sent.
+    sent: AtomicU64,
+    /// Nanoseconds spent in the calls.
+    nanos: AtomicU64,
+}
+
+impl Talk {
+    fn new(comm: SimpleCommunicator) -> Self {
+        Self {
+            comm,
+            calls: AtomicU64::new(0),
+            sent: AtomicU64::new(0),
+            nanos: AtomicU64::new(0),
+        }
+    }
+
+    /// Calls made, bytes of robots sent, and nanoseconds in the calls, so far.
+    fn spent(&self) -> (u64, u64, u64) {
+        let get = |n: &AtomicU64| n.load(Ordering::Relaxed);
+        (get(&self.calls), get(&self.sent), get(&self.nanos))
+    }
+
+    /// Runs `call`, counting it and its time.
+    fn timed<T>(&self, call: impl FnOnce() -> T) -> T {
+        let started = Instant::now();
+        let out = call();
+        self.calls.fetch_add(1, Ordering::Relaxed);
+        let nanos = started.elapsed().as_nanos() as u64;
+        self.nanos.fetch_add(nanos, Ordering::Relaxed);
+        out
+    }
 }
 
 // SAFETY: MPI was started with MPI_THREAD_MULTIPLE (`Cluster::share` refuses worlds that talk
@@ -387,16 +438,25 @@ impl Crossing for Talk {
 
     fn min(&self, values: &mut [u64]) {
         let mine = values.to_vec();
-        (self.comm).all_reduce_into(&mine[..], values, SystemOperation::min());
+        self.timed(|| (self.comm).all_reduce_into(&mine[..], values, SystemOperation::min()));
     }
 
     fn sum(&self, value: u64) -> u64 {
         let mut all = 0u64;
-        (self.comm).all_reduce_into(&value, &mut all, SystemOperation::sum());
+        self.timed(|| (self.comm).all_reduce_into(&value, &mut all, SystemOperation::sum()));
         all
     }
 
     fn exchange(&self, outgoing: Vec<Vec<u8>>) -> Vec<Vec<u8>> {
+        let bytes: usize = outgoing.iter().map(Vec::len).sum();
+        self.sent.fetch_add(bytes as u64, Ordering::Relaxed);
+        self.timed(|| self.all_to_all(outgoing))
+    }
+}
+
+impl Talk {
+    /// Sends `outgoing[m]` to member m, and returns what each member sent.
+    fn all_to_all(&self, outgoing: Vec<Vec<u8>>) -> Vec<Vec<u8>> {
         let members = outgoing.len();
         let lengths: Vec<u64> = outgoing.iter().map(|m| m.len() as u64).collect();
         let mut incoming = vec![0u64; members];
