@@ -71,6 +71,23 @@ fn small_population(population: &str) -> String {
         .replace("iterations: 300", "iterations: 100")
 }
 
+/// Asserts that `out` holds the outputs of `alone` (`runs.jsonl` compared robot by robot,
+/// its lines being in the order the worlds ended), `what` saying which run.
+fn same_outputs(alone: &Path, out: &Path, what: &str) {
+    let (mut expected, mut got) = (outputs(alone), outputs(out));
+    for files in [&mut expected, &mut got] {
+        files.remove("runs.jsonl");
+    }
+    assert_eq!(
+        expected.keys().collect::<Vec<_>>(),
+        got.keys().collect::<Vec<_>>()
+    );
+    for (name, bytes) in &expected {
+        assert!(*bytes == got[name], "{what}: {name} differs");
+    }
+    assert_eq!(robots_logged(alone), robots_logged(out), "{what}");
+}
+
 #[test]
 fn one_two_or_three_ranks_write_the_outputs_of_one_process() {
     if !can_run("one_two_or_three_ranks_write_the_outputs_of_one_process") {
@@ -89,24 +106,13 @@ fn one_two_or_three_ranks_write_the_outputs_of_one_process() {
         let alone = dir.path().join("alone");
         let run = motorlex(&["run", scenario, "--reps", reps, "--out", s(&alone)]);
         assert_eq!(run.status.code(), Some(0), "{}", text(&run.stderr));
-        let mut expected = outputs(&alone);
-        expected.remove("runs.jsonl");
         for k in 1..=3 {
             let out = dir.path().join(format!("ranks-{k}"));
             let run = ranks_run(k, &["run", scenario, "--reps", reps, "--out", s(&out)]);
             assert_eq!(run.status.code(), Some(0), "{k}: {}", text(&run.stderr));
             let summaries = text(&run.stdout).matches("robot-iterations in").count();
             assert_eq!(summaries, 1, "{k} ranks: one summary, by rank 0");
-            let mut got = outputs(&out);
-            got.remove("runs.jsonl");
-            assert_eq!(
-                expected.keys().collect::<Vec<_>>(),
-                got.keys().collect::<Vec<_>>()
-            );
-            for (name, bytes) in &expected {
-                assert!(*bytes == got[name], "{scenario}, {k} ranks: {name} differs");
-            }
-            assert_eq!(robots_logged(&alone), robots_logged(&out), "{k} ranks");
+            same_outputs(&alone, &out, &format!("{scenario}, {k} ranks"));
             std::fs::remove_dir_all(&out).unwrap();
         }
         std::fs::remove_dir_all(&alone).unwrap();
@@ -139,8 +145,6 @@ fn robots_that_meet_across_ranks_give_the_outputs_of_one_process() {
         let args = ["run", s(&scenario), "--reps", reps];
         let run = motorlex(&[&args[..], &["--out", s(&alone)]].concat());
         assert_eq!(run.status.code(), Some(0), "{}", text(&run.stderr));
-        let mut expected = outputs(&alone);
-        expected.remove("runs.jsonl");
         let out = dir.path().join("ranks");
         let run = ranks_run(ranks, &[&args[..], &["--out", s(&out)]].concat());
         assert_eq!(
@@ -149,22 +153,15 @@ fn robots_that_meet_across_ranks_give_the_outputs_of_one_process() {
             "{population}: {}",
             text(&run.stderr)
         );
-        let mut got = outputs(&out);
-        got.remove("runs.jsonl");
-        for (name, bytes) in &expected {
-            assert!(
-                *bytes == got[name],
-                "{population}, {ranks} ranks: {name} differs"
-            );
-        }
-        assert_eq!(robots_logged(&alone), robots_logged(&out), "{population}");
+        same_outputs(&alone, &out, &format!("{population}, {ranks} ranks"));
         for folder in [&alone, &out] {
             std::fs::remove_dir_all(folder).unwrap();
         }
     }
-    // Contested, not re-dealt: checkpointed on 2 ranks, and resumed from step 50.
+    // Re-dealt and contested: checkpointed on 2 ranks, and resumed from step 50.
     let scenario = dir.path().join("contested.ron");
-    std::fs::write(&scenario, small_population(", in_use_steps: 2")).unwrap();
+    let population = ", pairing: Reshuffle(every: 10), in_use_steps: 2";
+    std::fs::write(&scenario, small_population(population)).unwrap();
     let alone = dir.path().join("alone");
     let run = motorlex(&["run", s(&scenario), "--out", s(&alone)]);
     assert_eq!(run.status.code(), Some(0), "{}", text(&run.stderr));
@@ -189,14 +186,7 @@ fn robots_that_meet_across_ranks_give_the_outputs_of_one_process() {
     let stderr = text(&resumed.stderr);
     assert_eq!(resumed.status.code(), Some(0), "{stderr}");
     assert!(stderr.contains("from step 50"), "{stderr}");
-    let (mut expected, mut got) = (outputs(&alone), outputs(&out));
-    for files in [&mut expected, &mut got] {
-        files.remove("runs.jsonl");
-    }
-    for (name, bytes) in &expected {
-        assert!(*bytes == got[name], "{name} differs after the resume");
-    }
-    assert_eq!(robots_logged(&alone), robots_logged(&out));
+    same_outputs(&alone, &out, "after the resume");
 }
 
 #[test]
@@ -208,12 +198,6 @@ fn bad_input_is_said_once_and_refused_by_every_rank() {
     let bad = dir.path().join("bad.ron");
     let src = std::fs::read_to_string("scenarios/paper_control.ron").unwrap();
     std::fs::write(&bad, src.replace("iterations: 300", "iterations: -3")).unwrap();
-    let redealt = dir.path().join("redealt.ron");
-    std::fs::write(
-        &redealt,
-        small_population(", pairing: Reshuffle(every: 10)"),
-    )
-    .unwrap();
     let out = dir.path().join("out");
     let cases: [(&[&str], &str); 4] = [
         (
@@ -221,16 +205,9 @@ fn bad_input_is_said_once_and_refused_by_every_rank() {
             "iterations must be at least 1",
         ),
         (
-            &[
-                "run",
-                s(&redealt),
-                "--checkpoint-every",
-                "10",
-                "--out",
-                s(&out),
-            ],
-            "--checkpoint-every: the repetitions of this run are cut among the ranks, and \
-             their robots move from rank to rank",
+            &["run", "scenarios/generations_10k.ron", "--out", s(&out)],
+            "2 MPI ranks share a run's repetitions, and this run has 1 (points x conditions x \
+             reps), which cannot be cut at caregivers: its generations' robots are taught",
         ),
         (
             &[
@@ -346,14 +323,7 @@ fn each_rank_checkpoints_and_the_run_resumes_on_as_many_ranks() {
     // The work of both ranks after step 50: 300 robots, 50 iterations each.
     let said = text(&resumed.stdout);
     assert!(said.contains("15000 robot-iterations in"), "{said}");
-    let (mut expected, mut got) = (outputs(&alone), outputs(&out));
-    for files in [&mut expected, &mut got] {
-        files.remove("runs.jsonl");
-    }
-    for (name, bytes) in &expected {
-        assert!(*bytes == got[name], "{name} differs after the resume");
-    }
-    assert_eq!(robots_logged(&alone), robots_logged(&out));
+    same_outputs(&alone, &out, "after the resume");
 }
 
 /// The pid of the process that mpirun (pid `parent`) started as rank `rank`, once it runs.

@@ -147,17 +147,13 @@ fn states_that_are_not_a_world_are_refused() {
         other => panic!("a table naming a missing object: {:?}", other.err()),
     }
 
-    // Without the first repetition's robot, the entities after it would be numbered lower.
-    let mut gap = state.clone();
-    let robot = gap.robots.remove(0).entity;
-    gap.needs.retain(|n| n.need_of.0 != robot);
-    gap.caregivers
-        .iter_mut()
-        .for_each(|c| c.wards.retain(|&w| w != robot));
-    assert!(matches!(
-        restore(setup.clone(), 0, &gap),
-        Err(RestoreError::Entities { saved, .. }) if saved.index() > robot.index()
-    ));
+    // Two entities of one index.
+    let mut twice = state.clone();
+    twice.needs[1].entity = twice.needs[0].entity;
+    assert_eq!(
+        restore(setup.clone(), 0, &twice).err(),
+        Some(RestoreError::Twice(twice.needs[0].entity.index_u32()))
+    );
 
     // A ward moved to another repetition's caregiver, which its robot does not name.
     let mut moved = state.clone();

@@ -75,19 +75,26 @@ fn setup(population: &str) -> Arc<Setup> {
     Arc::new(crate::scenario::parse(Path::new("linked.ron"), &text).unwrap())
 }
 
-/// Plays `batch` to its end in stretches of `every` steps.
-fn play(mut batch: Batch, every: u64) -> WorldResults {
+/// Plays `batch` to its end in stretches of `every` steps; where `link` is given, the world
+/// is rebuilt from its state after each stretch, linked again, as a resumed run rebuilds it.
+fn play(mut batch: Batch, every: u64, link: Option<(&Arc<Setup>, Link)>) -> WorldResults {
     let mut until = every;
     while !batch.is_done() {
         batch.advance(until, &|_| ());
+        if let (Some((setup, link)), false) = (&link, batch.is_done()) {
+            let state = batch.snapshot();
+            batch = Batch::restore((*setup).clone(), 0, &state).unwrap();
+            batch = batch.linked(link.clone());
+        }
         until += every;
     }
     batch.finish()
 }
 
 /// Repetition 0 of `setup` cut among `members` threads that talk, in stretches of `every`
-/// steps, joined; with the robots each part ended with that it did not start with.
-fn linked(setup: &Arc<Setup>, members: u32, every: u64) -> (WorldResults, usize) {
+/// steps (each part rebuilt from its state after each where `rebuilt`), joined; with the
+/// robots each part ended with that it did not start with.
+fn linked(setup: &Arc<Setup>, members: u32, every: u64, rebuilt: bool) -> (WorldResults, usize) {
     let setups = [setup.clone()];
     let parts: Vec<Part> = (1..=members)
         .flat_map(|i| Shard::new(i, members).unwrap().talking().parts(&setups))
@@ -109,8 +116,9 @@ fn linked(setup: &Arc<Setup>, members: u32, every: u64) -> (WorldResults, usize)
                     crossing: Arc::new(Member { board, me }),
                     held: held.clone(),
                 };
-                let batch = Batch::of(setup.clone(), part).linked(link);
-                scope.spawn(move || (part.clone(), play(batch, every)))
+                let batch = Batch::of(setup.clone(), part).linked(link.clone());
+                let again = rebuilt.then_some((setup, link));
+                scope.spawn(move || (part.clone(), play(batch, every, again)))
             })
             .collect();
         threads.into_iter().map(|t| t.join().unwrap()).collect()
@@ -129,12 +137,13 @@ fn linked(setup: &Arc<Setup>, members: u32, every: u64) -> (WorldResults, usize)
 
 #[test]
 fn a_repetition_cut_among_linked_parts_runs_as_its_one_world() {
-    for (population, every, moves) in [
+    for (population, every, moves, rebuilt) in [
         // Re-dealt on a shared table nobody contends for.
         (
             "robots: 40, caregivers: 8, pairing: Reshuffle(every: 7)",
             1000,
             true,
+            false,
         ),
         // Robots that wait, carrying their own tables (which gestures move) and their
         // caregivers' memory of them staying behind.
@@ -143,20 +152,40 @@ fn a_repetition_cut_among_linked_parts_runs_as_its_one_world() {
              pairing: Reshuffle(every: 5)",
             13,
             true,
+            false,
+        ),
+        // The same, each part rebuilt from its state every 13 steps, as a resumed run's
+        // worlds are: its moved robots' entities are numbered anew.
+        (
+            "robots: 40, caregivers: 8, capacity: 2, memory: PerRobot, table: PerRobot, \
+             pairing: Reshuffle(every: 5)",
+            13,
+            true,
+            true,
         ),
         // Re-dealt, on a contested shared table.
         (
             "robots: 40, caregivers: 8, pairing: Reshuffle(every: 9), in_use_steps: 3",
-            1000,
+            17,
+            true,
             true,
         ),
         // Fixed caregivers on a contested shared table: only the claims cross.
-        ("robots: 40, caregivers: 8, in_use_steps: 2", 1000, false),
+        (
+            "robots: 40, caregivers: 8, in_use_steps: 2",
+            1000,
+            false,
+            false,
+        ),
     ] {
         let setup = setup(population);
-        let whole = play(Batch::of(setup.clone(), &Part::whole(0, 0, 0..1)), 1000);
+        let whole = play(
+            Batch::of(setup.clone(), &Part::whole(0, 0, 0..1)),
+            1000,
+            None,
+        );
         for members in [2, 3] {
-            let (cut, moved) = linked(&setup, members, every);
+            let (cut, moved) = linked(&setup, members, every, rebuilt);
             assert!(
                 cut == whole,
                 "{population}, {members} parts: results differ"

@@ -5,7 +5,7 @@
 
 use super::components::*;
 use super::robot::{RobotData, RobotState, RobotStateRef, spawn_robot};
-use super::snapshot::{NeedState, ObjectState};
+use super::snapshot::{NeedState, ObjectData, ObjectState};
 use bevy_ecs::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::ops::Range;
@@ -95,7 +95,10 @@ pub fn emigrate(world: &mut World, robots: &mut QueryState<RobotData>, robot: En
                 .is_some_and(|id| id.owner.is_some())
         })
         .collect();
-    let objects = own.iter().map(|&o| object_state(world, o)).collect();
+    let mut query = world.query::<ObjectData>();
+    let objects = (own.iter())
+        .map(|&o| ObjectState::from_item(query.get(world, o).expect("a robot's own object")))
+        .collect();
     for &e in needs.iter().map(|n| &n.entity).chain(&own) {
         world.despawn(e);
     }
@@ -104,28 +107,6 @@ pub fn emigrate(world: &mut World, robots: &mut QueryState<RobotData>, robot: En
         robot: state,
         needs,
         objects,
-    }
-}
-
-fn object_state(world: &mut World, entity: Entity) -> ObjectState {
-    let mut query = world.query::<(
-        &ObjectId,
-        &ObjectName,
-        &Features,
-        &Affords,
-        &Whereabouts,
-        &InUse,
-    )>();
-    let (id, name, features, affords, whereabouts, in_use) =
-        query.get(world, entity).expect("a robot's own object");
-    ObjectState {
-        entity,
-        id: *id,
-        name: *name,
-        features: features.clone(),
-        affords: *affords,
-        whereabouts: *whereabouts,
-        in_use: *in_use,
     }
 }
 

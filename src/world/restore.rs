@@ -2,7 +2,7 @@
 //! exactly as the one it was taken from would have.
 
 use super::components::*;
-use super::robot::spawn_robot;
+use super::robot::insert_robot;
 use super::snapshot::WorldState;
 use super::spawn::{new_world, seat_tutors};
 use crate::physics::Physics;
@@ -18,19 +18,11 @@ pub enum RestoreError {
     /// The condition index is not one of the scenario's.
     #[error("the scenario has no condition {0}")]
     NoCondition(usize),
-    /// The entities are not those a world built from the scenario would number so.
-    #[error(
-        "entity {saved} of the state would be entity {spawned} of a new world: the state comes from another build or was edited"
-    )]
-    Entities {
-        /// The entity as the state names it.
-        saved: Entity,
-        /// The entity a new world gave it.
-        spawned: Entity,
-    },
-    /// A link names an entity the state does not hold, one of the wrong kind, or one that
-    /// would not exist yet when its entity is spawned.
-    #[error("{what} names entity {entity}, which the state does not hold as one before it")]
+    /// Two entities of the state have one index.
+    #[error("the state holds entity index {0} twice: it was edited")]
+    Twice(u32),
+    /// A link names an entity the state does not hold, or one of the wrong kind.
+    #[error("{what} names entity {entity}, which the state does not hold as one")]
     Dangling {
         /// Which link.
         what: &'static str,
@@ -68,9 +60,11 @@ enum Saved {
     Caregiver(usize),
 }
 
-/// The world of condition `condition` of `setup` in state `state`: every entity with the id
-/// it had, every component as it was (rapier scenes included, in dynamic physics), the clock
-/// too. The test phase's commands and trials are not part of the state (they
+/// The world of condition `condition` of `setup` in state `state`: every entity, in the
+/// order of the ids it had (a world that never lost one numbers them alike; one whose robots
+/// moved to another process, see [`super::Link`], numbers them anew), every component as it
+/// was (rapier scenes included, in dynamic physics), its links to other entities followed,
+/// the clock too. The test phase's commands and trials are not part of the state (they
 /// are made after the last iteration); the `Threading` resource is the default, for the
 /// caller to set.
 pub fn restore(
@@ -95,41 +89,64 @@ pub fn restore(
             .binary_search_by_key(&entity.index(), |(e, _)| e.index())
             .is_ok_and(|at| order[at].0 == entity && kind(order[at].1))
     };
+    if let Some(w) = order.windows(2).find(|w| w[0].0.index() == w[1].0.index()) {
+        return Err(RestoreError::Twice(w[0].0.index_u32()));
+    }
     check_links(state, &is)?;
     check_fit(&setup, state)?;
-    // Spawned in the order of their ids, each entity gets the id it had: a world numbers its
-    // entities in the order they are spawned, and links only point back to earlier ones.
-    for &(saved, kind) in &order {
-        let spawned = match kind {
-            Saved::Robot(i) => spawn_robot(&mut world, state.robots[i].clone(), setup.needs.len()),
+    // Every entity first, in the order of the ids it had, then its components, with its links
+    // to the entities that stand for those it named: objects and caregivers, then robots,
+    // then needs, each kind in that order, so that a robot has its `Needs` before they link.
+    let spawned: Vec<Entity> = order.iter().map(|_| world.spawn_empty().id()).collect();
+    let new = |saved: Entity| {
+        let at = order.binary_search_by_key(&saved.index(), |(e, _)| e.index());
+        spawned[at.expect("links are checked")]
+    };
+    let pass = |kind: Saved| match kind {
+        Saved::Object(_) | Saved::Caregiver(_) => 0,
+        Saved::Robot(_) => 1,
+        Saved::Need(_) => 2,
+    };
+    let passes = (0..3)
+        .flat_map(|p| (order.iter().zip(&spawned)).filter(move |((_, kind), _)| pass(*kind) == p));
+    for (&(_, kind), &entity) in passes {
+        match kind {
+            Saved::Robot(i) => {
+                let mut robot = state.robots[i].clone();
+                robot.cared_by = CaredBy(new(robot.cared_by.0));
+                let table = robot.surroundings.0.iter().map(|&o| new(o));
+                robot.surroundings = Surroundings(table.collect());
+                insert_robot(&mut world, entity, robot, setup.needs.len());
+            }
             Saved::Need(i) => {
                 let need = &state.needs[i];
-                world.spawn((need.need_of, need.need)).id()
+                world
+                    .entity_mut(entity)
+                    .insert((NeedOf(new(need.need_of.0)), need.need));
             }
             Saved::Object(i) => {
                 let o = &state.objects[i];
                 let components = (o.id, o.name, o.features.clone(), o.affords);
-                world.spawn((components, o.whereabouts, o.in_use)).id()
+                (world.entity_mut(entity)).insert((components, o.whereabouts, o.in_use));
             }
             Saved::Caregiver(i) => {
                 let c = &state.caregivers[i];
                 let components = (c.id, c.stream.clone(), c.mind.clone(), c.attention);
-                world.spawn((components, c.presence.clone())).id()
+                (world.entity_mut(entity)).insert((components, c.presence.clone()));
             }
-        };
-        if spawned != saved {
-            return Err(RestoreError::Entities { saved, spawned });
         }
     }
     // A caregiver serves its wards in the order they came to it, which re-pairing changes:
     // linking them again in the saved order rebuilds it.
     for caregiver in &state.caregivers {
         for &ward in &caregiver.wards {
-            world.entity_mut(ward).insert(CaredBy(caregiver.entity));
+            world
+                .entity_mut(new(ward))
+                .insert(CaredBy(new(caregiver.entity)));
         }
     }
     let caregivers: Vec<_> = (state.caregivers.iter())
-        .map(|c| (c.entity, c.id))
+        .map(|c| (new(c.entity), c.id))
         .collect();
     seat_tutors(&mut world, &setup, &caregivers);
     Ok(world)
@@ -146,7 +163,7 @@ fn check_links(
     let object = |k| matches!(k, Saved::Object(_));
     let caregiver = |k| matches!(k, Saved::Caregiver(_));
     for r in &state.robots {
-        if !is(r.cared_by.0, caregiver) || r.cared_by.0.index() > r.entity.index() {
+        if !is(r.cared_by.0, caregiver) {
             return dangling("a robot's caregiver", r.cared_by.0);
         }
         if let Some(&e) = r.surroundings.0.iter().find(|&&e| !is(e, object)) {
@@ -154,7 +171,7 @@ fn check_links(
         }
     }
     for n in &state.needs {
-        if !is(n.need_of.0, robot) || n.need_of.0.index() > n.entity.index() {
+        if !is(n.need_of.0, robot) {
             return dangling("a need's robot", n.need_of.0);
         }
     }

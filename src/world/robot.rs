@@ -228,13 +228,28 @@ impl<'a> RobotStateRef<'a> {
 /// Spawns `robot` (its `entity` aside) with room for its `needs` need entities, so that
 /// linking them moves nothing; a verb model comes with its test phase's commands and trials.
 pub fn spawn_robot(world: &mut World, mut robot: RobotState, needs: usize) -> Entity {
-    let (verbs, workspace) = (robot.verbs.take(), robot.workspace.take());
+    let extras = (robot.verbs.take(), robot.workspace.take());
     let mut entity = world.spawn((robot, Needs::with_capacity(needs)));
+    add_extras(&mut entity, extras);
+    entity.id()
+}
+
+/// Makes the empty entity `entity` the robot `robot` (its `entity` aside), as
+/// [`spawn_robot`] does.
+pub fn insert_robot(world: &mut World, entity: Entity, mut robot: RobotState, needs: usize) {
+    let extras = (robot.verbs.take(), robot.workspace.take());
+    let mut entity = world.entity_mut(entity);
+    entity.insert((robot, Needs::with_capacity(needs)));
+    add_extras(&mut entity, extras);
+}
+
+/// Gives a robot its verb model, with its test phase's commands and trials, and its rapier
+/// scene, where it has them.
+fn add_extras(entity: &mut EntityWorldMut, (verbs, workspace): (Option<Verbs>, Option<Workspace>)) {
     if let Some(workspace) = workspace {
         entity.insert(workspace);
     }
     if let Some(verbs) = verbs {
         entity.insert((verbs, Instructions::default(), Trials::default()));
     }
-    entity.id()
 }

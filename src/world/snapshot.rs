@@ -4,6 +4,7 @@
 use super::components::*;
 use super::robot::{RobotData, RobotState, RobotStateRef};
 use bevy_ecs::prelude::*;
+use bevy_ecs::query::QueryItem;
 use rayon::prelude::*;
 use serde::ser::{Error as _, SerializeSeq};
 use serde::{Deserialize, Serialize, Serializer};
@@ -29,6 +30,33 @@ pub struct ObjectState {
     pub affords: Affords,
     pub whereabouts: Whereabouts,
     pub in_use: InUse,
+}
+
+/// What a query reads of an object: its entity and each component of [`ObjectState`].
+pub(super) type ObjectData = (
+    Entity,
+    &'static ObjectId,
+    &'static ObjectName,
+    &'static Features,
+    &'static Affords,
+    &'static Whereabouts,
+    &'static InUse,
+);
+
+impl ObjectState {
+    /// An object's state from what a query of `ObjectData` read of it.
+    pub(super) fn from_item(item: QueryItem<'_, '_, ObjectData>) -> Self {
+        let (entity, id, name, features, affords, whereabouts, in_use) = item;
+        Self {
+            entity,
+            id: *id,
+            name: *name,
+            features: features.clone(),
+            affords: *affords,
+            whereabouts: *whereabouts,
+            in_use: *in_use,
+        }
+    }
 }
 
 /// A caregiver entity and its components.
@@ -187,28 +215,8 @@ pub fn view(world: &mut World) -> WorldView<'_> {
                 .map_or(Drive(0.0), |m| m.drive(*need)),
         })
         .collect();
-    let objects = world
-        .query::<(
-            Entity,
-            &ObjectId,
-            &ObjectName,
-            &Features,
-            &Affords,
-            &Whereabouts,
-            &InUse,
-        )>()
-        .iter(world)
-        .map(
-            |(entity, id, name, features, affords, whereabouts, in_use)| ObjectState {
-                entity,
-                id: *id,
-                name: *name,
-                features: features.clone(),
-                affords: *affords,
-                whereabouts: *whereabouts,
-                in_use: *in_use,
-            },
-        )
+    let objects = (world.query::<ObjectData>().iter(world))
+        .map(ObjectState::from_item)
         .collect();
     let caregivers = world
         .query::<(

@@ -11,7 +11,7 @@ use crate::cli::play;
 use crate::cli::run::{self, Job, Peers};
 use crate::error::Error;
 use crate::experiment::{self, Part, PlacedWorld, Shard, ShardError};
-use crate::scenario::{Pairing, Setup};
+use crate::scenario::Setup;
 use crate::world::{Crossing, Link};
 use mpi::collective::SystemOperation;
 use mpi::datatype::{Partition, PartitionMut};
@@ -289,20 +289,6 @@ impl Cluster {
                 "this run's repetitions are cut among the ranks, and their robots meet across \
                  them, which needs an MPI that lets every thread call it (MPI_THREAD_MULTIPLE): \
                  this one does not"
-                    .into(),
-            ));
-        }
-        let moves = |key: &Key| {
-            let pairing = setups[key.0].population.pairing;
-            matches!(pairing, Pairing::Reshuffle { .. })
-        };
-        let checkpoints = job.spec.as_ref().is_some_and(|s| s.every.is_some());
-        if checkpoints && talking.keys().any(moves) {
-            return Err(Error::Usage(
-                "--checkpoint-every: the repetitions of this run are cut among the ranks, and \
-                 their robots move from rank to rank as they are dealt anew (Reshuffle), which \
-                 checkpoints do not hold yet; leave out --checkpoint-every, or start at most as \
-                 many ranks as the run has repetitions"
                     .into(),
             ));
         }
