@@ -82,9 +82,10 @@ impl Batch {
         }
     }
 
-    /// The same world, holding its part of a repetition that `link`'s processes share (its
-    /// first step not yet run): it runs until every robot of the repetition has had its
-    /// iterations, in step with the others.
+    /// The same world, holding its part of a repetition that `link`'s processes share (as
+    /// spawned, or restored from a state): it runs until every robot of the repetition has
+    /// had its iterations, in step with the others. Until its next step it counts only its
+    /// own robots' iterations as made (which the progress shows, and no result depends on).
     pub fn linked(mut self, link: Link) -> Self {
         self.target = u64::from(self.setup.population.robots) * u64::from(self.setup.iterations);
         self.world.insert_resource(link.clone());
