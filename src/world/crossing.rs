@@ -95,10 +95,14 @@ pub fn emigrate(world: &mut World, robots: &mut QueryState<RobotData>, robot: En
                 .is_some_and(|id| id.owner.is_some())
         })
         .collect();
-    let mut query = world.query::<ObjectData>();
-    let objects = (own.iter())
-        .map(|&o| ObjectState::from_item(query.get(world, o).expect("a robot's own object")))
-        .collect();
+    let objects = match own.is_empty() {
+        true => Vec::new(),
+        false => {
+            let mut query = world.query::<ObjectData>();
+            let state = |&o| ObjectState::from_item(query.get(world, o).expect("its object"));
+            own.iter().map(state).collect()
+        }
+    };
     for &e in needs.iter().map(|n| &n.entity).chain(&own) {
         world.despawn(e);
     }
