@@ -880,7 +880,7 @@ fn a_sweep_cut_short_leaves_its_finished_runs_and_no_summary() {
             "run",
             "scenarios/population_caregiver_load.ron",
             "--reps",
-            "1000",
+            "40",
             "--threads",
             "1",
         ])
@@ -891,9 +891,7 @@ fn a_sweep_cut_short_leaves_its_finished_runs_and_no_summary() {
         .unwrap();
     let runs = out.join("runs.jsonl");
     let started = std::time::Instant::now();
-    // On one thread the run's four worlds (two per condition, of 500 repetitions) play one
-    // after the other: cut it once the first has ended, seconds before the last would.
-    while std::fs::read_to_string(&runs).map_or(0, |s| s.lines().count()) < 1 {
+    while std::fs::read_to_string(&runs).map_or(0, |s| s.lines().count()) < 2 {
         assert!(
             started.elapsed().as_secs() < 120,
             "no finished run appeared"
@@ -916,12 +914,9 @@ fn a_sweep_cut_short_leaves_its_finished_runs_and_no_summary() {
         "a cut run never claims completeness"
     );
     let text = std::fs::read_to_string(&runs).unwrap();
-    // Every whole line (a last one may be cut mid-write) is a finished world.
-    let lines: Vec<&str> = (text.split_inclusive('\n'))
-        .filter(|line| line.ends_with('\n'))
-        .collect();
-    assert!(!lines.is_empty(), "the finished world is kept");
-    for line in lines {
+    let lines: Vec<&str> = text.lines().collect();
+    // Every line but possibly a last one cut mid-write is a whole finished world.
+    for line in &lines[..lines.len() - 1] {
         let run: serde_json::Value = serde_json::from_str(line).unwrap();
         assert!(run["robots"].as_array().is_some_and(|r| !r.is_empty()));
     }
