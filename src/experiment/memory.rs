@@ -3,7 +3,10 @@
 //! run holds at once.
 
 use crate::scenario::{MemoryScope, Population, Setup, TableScope};
-use crate::world::{NeedState, ObjectState, WorldState, new_world, snapshot, spawn_rep};
+use crate::world::{
+    InUse, NeedState, ObjectId, Whereabouts, WorldState, held_in_use, new_world, snapshot,
+    spawn_rep,
+};
 use std::mem::size_of;
 use std::sync::Arc;
 
@@ -76,7 +79,13 @@ fn one_robot(setup: &Setup) -> (u64, u64) {
     let words = setup.objects.len() + crate::lexicon::Gesture::ALL.len();
     let acquired = (words * size_of::<(u32, crate::lexicon::WordId)>()) as u64;
     let needs = (setup.needs.len() * size_of::<NeedState>()) as u64;
-    let objects = (setup.objects.len() * size_of::<ObjectState>()) as u64;
+    let in_use = if held_in_use(setup) {
+        size_of::<InUse>()
+    } else {
+        0
+    };
+    let object = size_of::<(ObjectId, Whereabouts)>() + in_use;
+    let objects = (setup.objects.len() * object) as u64;
     let p = &setup.population;
     let share = |per_thing: u64, things: u64| per_thing * things / u64::from(p.robots.max(1));
     let objects = match p.table {

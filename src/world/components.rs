@@ -305,21 +305,24 @@ pub struct Waits(pub u32);
 #[derive(Component, Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct History(#[serde(with = "crate::packed")] pub Vec<Step>);
 
-/// An object's name.
-#[derive(Component, Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+/// An object's name, in its world state; the entity holds none (see [`Features`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct ObjectName(pub WordId);
 
-/// An object's visual features, as the scenario gives them (the paper's six held inline, no
-/// allocation per object); systems read the same values from the scenario's
-/// [`Sight`](crate::scenario::Sight), shared by every robot, rather than from each object.
-#[derive(Component, Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// An object's visual features, as the scenario gives them (the paper's six held inline), in
+/// its world state. What an object is (its name, features and the need it affords) is the
+/// scenario's, the same on every table, so an object entity holds none of it: systems read
+/// the scenario's [`Sight`](crate::scenario::Sight), and a snapshot fills these in from it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Features(pub SmallVec<[f32; 6]>);
 
-/// The need an object satisfies.
-#[derive(Component, Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+/// The need an object satisfies, in its world state; the entity holds none (see
+/// [`Features`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Affords(pub u8);
 
-/// Who has an object off the table, and until when.
+/// Who has an object off the table, and until when: only where objects leave the table
+/// (`in_use_steps > 0`) does an object entity hold one.
 #[derive(Component, Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct InUse {
     /// The robot that has it (by id: it may be another process's, see [`super::Link`]).

@@ -6,6 +6,7 @@
 use super::components::*;
 use super::robot::{RobotData, RobotState, RobotStateRef, spawn_robot};
 use super::snapshot::{NeedState, ObjectData, ObjectState};
+use super::spawn::furnish_object;
 use bevy_ecs::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::ops::Range;
@@ -98,8 +99,10 @@ pub fn emigrate(world: &mut World, robots: &mut QueryState<RobotData>, robot: En
     let objects = match own.is_empty() {
         true => Vec::new(),
         false => {
+            let setup = world.resource::<Rules>().setup.clone();
             let mut query = world.query::<ObjectData>();
-            let state = |&o| ObjectState::from_item(query.get(world, o).expect("its object"));
+            let state =
+                |&o| ObjectState::from_item(&setup, query.get(world, o).expect("an object"));
             own.iter().map(state).collect()
         }
     };
@@ -130,12 +133,16 @@ pub fn immigrate(
     } = migrant;
     let table: Vec<Entity> = match objects.is_empty() {
         true => shared.to_vec(),
-        false => (objects.into_iter())
-            .map(|o| {
-                let components = (o.id, o.name, o.features, o.affords);
-                world.spawn((components, o.whereabouts, o.in_use)).id()
-            })
-            .collect(),
+        false => {
+            let setup = world.resource::<Rules>().setup.clone();
+            (objects.into_iter())
+                .map(|o| {
+                    let mut object = world.spawn_empty();
+                    furnish_object(&mut object, &setup, o.id, o.whereabouts, o.in_use);
+                    object.id()
+                })
+                .collect()
+        }
     };
     robot.surroundings = Surroundings(table.into_iter().collect());
     robot.cared_by = CaredBy(caregiver);

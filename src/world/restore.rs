@@ -4,7 +4,7 @@
 use super::components::*;
 use super::robot::insert_robot;
 use super::snapshot::WorldState;
-use super::spawn::{new_world, seat_tutors};
+use super::spawn::{furnish_object, new_world, seat_tutors};
 use crate::physics::Physics;
 use crate::scenario::Setup;
 use bevy_ecs::prelude::*;
@@ -126,8 +126,8 @@ pub fn restore(
             }
             Saved::Object(i) => {
                 let o = &state.objects[i];
-                let components = (o.id, o.name, o.features.clone(), o.affords);
-                (world.entity_mut(entity)).insert((components, o.whereabouts, o.in_use));
+                let mut object = world.entity_mut(entity);
+                furnish_object(&mut object, &setup, o.id, o.whereabouts, o.in_use);
             }
             Saved::Caregiver(i) => {
                 let c = &state.caregivers[i];

@@ -3,6 +3,7 @@
 
 use super::components::*;
 use super::robot::{RobotData, RobotState, RobotStateRef};
+use crate::scenario::Setup;
 use bevy_ecs::prelude::*;
 use bevy_ecs::query::QueryItem;
 use rayon::prelude::*;
@@ -19,7 +20,9 @@ pub struct NeedState {
     pub drive: Drive,
 }
 
-/// An object entity and its components.
+/// An object entity and its components, with what the scenario says the object is (its name,
+/// features and the need it affords: the entity holds none of it) and, where the entity holds
+/// none, an [`InUse`] of nobody's.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[allow(missing_docs)]
 pub struct ObjectState {
@@ -32,29 +35,27 @@ pub struct ObjectState {
     pub in_use: InUse,
 }
 
-/// What a query reads of an object: its entity and each component of [`ObjectState`].
+/// What a query reads of an object: its entity and its components.
 pub(super) type ObjectData = (
     Entity,
     &'static ObjectId,
-    &'static ObjectName,
-    &'static Features,
-    &'static Affords,
     &'static Whereabouts,
-    &'static InUse,
+    Option<&'static InUse>,
 );
 
 impl ObjectState {
-    /// An object's state from what a query of `ObjectData` read of it.
-    pub(super) fn from_item(item: QueryItem<'_, '_, ObjectData>) -> Self {
-        let (entity, id, name, features, affords, whereabouts, in_use) = item;
+    /// An object's state from what a query of `ObjectData` read of it, in a world of `setup`.
+    pub(super) fn from_item(setup: &Setup, item: QueryItem<'_, '_, ObjectData>) -> Self {
+        let (entity, id, whereabouts, in_use) = item;
+        let (index, object) = (id.index, &setup.objects[usize::from(id.index)]);
         Self {
             entity,
             id: *id,
-            name: *name,
-            features: features.clone(),
-            affords: *affords,
+            name: ObjectName(object.name),
+            features: Features(setup.sight.of(index).into()),
+            affords: Affords(object.affords),
             whereabouts: *whereabouts,
-            in_use: *in_use,
+            in_use: in_use.copied().unwrap_or_default(),
         }
     }
 }
@@ -215,8 +216,9 @@ pub fn view(world: &mut World) -> WorldView<'_> {
                 .map_or(Drive(0.0), |m| m.drive(*need)),
         })
         .collect();
+    let setup = world.resource::<Rules>().setup.clone();
     let objects = (world.query::<ObjectData>().iter(world))
-        .map(ObjectState::from_item)
+        .map(|item| ObjectState::from_item(&setup, item))
         .collect();
     let caregivers = world
         .query::<(

@@ -50,6 +50,27 @@ fn born_with(setup: &Setup, condition: u64, rep: u32, index: u32) -> Option<Vec<
     Some(picked.into_iter().map(|i| setup.proto_words[i]).collect())
 }
 
+/// Whether the object entities of `setup`'s worlds hold an [`InUse`]: only where objects leave
+/// the table (`in_use_steps > 0`), the only place one is read.
+pub fn held_in_use(setup: &Setup) -> bool {
+    setup.population.in_use_steps > 0
+}
+
+/// Gives `entity` the components of object `id` of `setup`'s worlds, standing at `whereabouts`,
+/// and `in_use` where the object holds one ([`held_in_use`]).
+pub(super) fn furnish_object(
+    entity: &mut EntityWorldMut,
+    setup: &Setup,
+    id: ObjectId,
+    whereabouts: Whereabouts,
+    in_use: InUse,
+) {
+    entity.insert((id, whereabouts));
+    if held_in_use(setup) {
+        entity.insert(in_use);
+    }
+}
+
 /// An empty world playing condition `condition` of `setup`, with its resources.
 pub fn new_world(setup: Arc<Setup>, condition: usize) -> World {
     let mut world = World::new();
@@ -74,21 +95,16 @@ pub fn spawn_part(world: &mut World, rep: u32, held: Range<u32>) -> Vec<Entity> 
     let setup = &rules.setup;
     let condition = &setup.conditions[rules.condition];
     let table = |world: &mut World, owner: Option<u32>| -> Vec<Entity> {
-        let objects = setup.objects.iter().enumerate().map(|(i, o)| {
-            (
-                ObjectId {
-                    rep,
-                    owner,
-                    index: i as u8,
-                },
-                ObjectName(o.name),
-                Features(setup.sight.of(i as u8).into()),
-                Affords(o.affords),
-                Whereabouts(Place::Known(i as u8)),
-                InUse::default(),
-            )
+        let objects = (0..setup.objects.len() as u8).map(|index| {
+            let id = ObjectId { rep, owner, index };
+            (id, Whereabouts(Place::Known(index)))
         });
-        world.spawn_batch(objects).collect()
+        match held_in_use(setup) {
+            true => {
+                (world.spawn_batch(objects.map(|(id, at)| (id, at, InUse::default())))).collect()
+            }
+            false => world.spawn_batch(objects).collect(),
+        }
     };
     let shared = (setup.population.table == TableScope::Shared).then(|| table(world, None));
     let presence = |caregiver: u32| setup.presence_of(rules.condition, caregiver);
