@@ -219,7 +219,7 @@ fn a_taken_object_is_gone_for_the_others_on_a_shared_table() {
     let satisfied: usize = state
         .robots
         .iter()
-        .map(|r| r.history.0.iter().filter(|s| s.satisfied).count())
+        .map(|r| r.history.0.iter().filter(|s| s.satisfied()).count())
         .sum();
     assert!(satisfied <= 6, "{satisfied} successes from six objects");
     assert!(

@@ -4,7 +4,7 @@
 
 use crate::scenario::{MemoryScope, Population, Setup, TableScope};
 use crate::world::{
-    InUse, NeedState, ObjectId, Whereabouts, WorldState, held_in_use, new_world, snapshot,
+    InUse, NeedState, ObjectId, Step, Whereabouts, WorldState, held_in_use, new_world, snapshot,
     spawn_rep,
 };
 use std::mem::size_of;
@@ -73,7 +73,7 @@ fn one_robot(setup: &Setup) -> (u64, u64) {
         robots, caregivers, ..
     } = snapshot(&mut world);
     let robot: u64 = robots.iter().map(bytes).sum();
-    let history = 2 * u64::from(setup.iterations);
+    let history = (size_of::<Step>() as u64) * u64::from(setup.iterations);
     // When it acquired each word: at most every noun and every verb, in the robot and in
     // its results.
     let words = setup.objects.len() + crate::lexicon::Gesture::ALL.len();

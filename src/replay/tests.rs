@@ -26,7 +26,7 @@ fn the_tape_is_the_repetition_the_run_made() {
     for (frame, step) in acted.iter().zip(&robot.steps) {
         assert_eq!(
             (frame.need, frame.satisfied),
-            (Some(step.need), step.satisfied)
+            (Some(step.need()), step.satisfied())
         );
     }
     let learned: Vec<_> = tape.frames.iter().flat_map(|f| f.learned.clone()).collect();

@@ -212,8 +212,8 @@ impl RunLog {
                     .iter()
                     .map(|s| {
                         // A scenario has at most 26 needs.
-                        let letter = b'a' + s.need;
-                        if s.satisfied {
+                        let letter = b'a' + s.need();
+                        if s.satisfied() {
                             letter.to_ascii_uppercase()
                         } else {
                             letter
@@ -368,13 +368,7 @@ mod tests {
         let word = setup.objects[0].name;
         let robots = (0..2 * ROBOTS_PER_CHUNK as u32 + 3)
             .map(|index| RobotResult {
-                steps: vec![
-                    Step {
-                        need: 1,
-                        satisfied: index % 2 == 0,
-                    };
-                    4
-                ],
+                steps: vec![Step::new(1, index % 2 == 0); 4],
                 nouns: 1,
                 waits: index,
                 words: vec![word],

@@ -374,10 +374,7 @@ mod tests {
                 steps: (0..iterations - (index as usize % 7))
                     .map(|i| {
                         let satisfied = (i * 31 + index as usize * 17) % 5 < 2 + i * 3 / iterations;
-                        Step {
-                            need: (i % 3) as u8,
-                            satisfied,
-                        }
+                        Step::new((i % 3) as u8, satisfied)
                     })
                     .collect(),
                 ..RobotResult::blank(RobotId { rep: 0, index })

@@ -264,8 +264,8 @@ pub(super) fn failures_before_first_success<'r>(
             .skip(start as usize - 1)
             .take((end - start + 1) as usize);
         for s in phase {
-            let n = usize::from(s.need);
-            if s.satisfied {
+            let n = usize::from(s.need());
+            if s.satisfied() {
                 done[n] = true;
             } else if !done[n] {
                 totals[n] += 1;

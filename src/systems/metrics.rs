@@ -28,10 +28,10 @@ pub fn record(
             waits.bypass_change_detection().0 += 1;
         } else if let (Some(need), Act::Say(_) | Act::Gesture(..)) = (motivation.active, intent.act)
         {
-            history.bypass_change_detection().0.push(Step {
-                need,
-                satisfied: feedback.satisfied,
-            });
+            history
+                .bypass_change_detection()
+                .0
+                .push(Step::new(need, feedback.satisfied));
         }
     });
 }

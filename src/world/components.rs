@@ -257,20 +257,70 @@ pub struct Feedback {
     pub name_heard: Option<(u8, WordId)>,
 }
 
-/// One iteration of a robot's life, for the metrics: two bytes, so that a run's histories
-/// stay small; the reward follows from whether the need was satisfied ([`Step::reward`]).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub struct Step {
-    /// The active need.
-    pub need: u8,
-    /// Whether it was satisfied.
-    pub satisfied: bool,
+/// One iteration of a robot's life, for the metrics: one byte, the active need (fewer than
+/// 128; a scenario has at most 26) with whether it was satisfied in the top bit, so that a
+/// run's histories stay small; the reward follows from whether the need was satisfied
+/// ([`Step::reward`]). It serializes as its two fields.
+#[derive(Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(into = "StepFields", try_from = "StepFields")]
+pub struct Step(u8);
+
+/// A [`Step`]'s fields, as it is written and read.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+struct StepFields {
+    need: u8,
+    satisfied: bool,
 }
 
+/// The top bit of a [`Step`]: the need was satisfied.
+const SATISFIED: u8 = 0x80;
+
 impl Step {
+    /// A step whose active need was `need` (below 128), satisfied or not.
+    pub fn new(need: u8, satisfied: bool) -> Self {
+        debug_assert!(need < SATISFIED, "need {need} does not fit a step");
+        Step(need | if satisfied { SATISFIED } else { 0 })
+    }
+
+    /// The active need.
+    pub fn need(self) -> u8 {
+        self.0 & !SATISFIED
+    }
+
+    /// Whether it was satisfied.
+    pub fn satisfied(self) -> bool {
+        self.0 & SATISFIED != 0
+    }
+
     /// The reward the robot got, under its scenario's rewards `robot`.
     pub fn reward(self, robot: &Robot) -> f32 {
-        robot.reward(self.satisfied)
+        robot.reward(self.satisfied())
+    }
+}
+
+impl From<Step> for StepFields {
+    fn from(step: Step) -> Self {
+        StepFields {
+            need: step.need(),
+            satisfied: step.satisfied(),
+        }
+    }
+}
+
+impl TryFrom<StepFields> for Step {
+    type Error = String;
+
+    fn try_from(f: StepFields) -> Result<Self, String> {
+        match f.need < SATISFIED {
+            true => Ok(Step::new(f.need, f.satisfied)),
+            false => Err(format!("need {} of a step is not below 128", f.need)),
+        }
+    }
+}
+
+impl std::fmt::Debug for Step {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        StepFields::from(*self).fmt(f)
     }
 }
 
@@ -278,15 +328,14 @@ impl crate::packed::Pack for Step {
     const SIZE: usize = 2;
 
     fn pack(&self, out: &mut [u8]) {
-        out.copy_from_slice(&[self.need, u8::from(self.satisfied)]);
+        out.copy_from_slice(&[self.need(), u8::from(self.satisfied())]);
     }
 
     fn unpack(bytes: &[u8]) -> Option<Self> {
         match *bytes {
-            [need, satisfied @ (0 | 1)] => Some(Step {
-                need,
-                satisfied: satisfied == 1,
-            }),
+            [need, satisfied @ (0 | 1)] if need < SATISFIED => {
+                Some(Step::new(need, satisfied == 1))
+            }
             _ => None,
         }
     }
@@ -417,7 +466,7 @@ mod tests {
         let steps = [(2, true), (0, false)];
         let history = History(
             (steps.iter())
-                .map(|&(need, satisfied)| Step { need, satisfied })
+                .map(|&(need, satisfied)| Step::new(need, satisfied))
                 .collect(),
         );
         let bytes = postcard::to_allocvec(&history).unwrap();
@@ -427,5 +476,19 @@ mod tests {
         assert!(postcard::from_bytes::<History>(&[3, 0, 1, 0]).is_err());
         let text = ron::to_string(&history).unwrap();
         assert_eq!(text, "([(need:2,satisfied:true),(need:0,satisfied:false)])");
+        assert_eq!(ron::from_str::<History>(&text).unwrap(), history);
+        assert!(ron::from_str::<History>("([(need:128,satisfied:false)])").is_err());
+        assert!(postcard::from_bytes::<History>(&[2, 128, 0]).is_err());
+    }
+
+    #[test]
+    fn a_step_holds_any_need_below_128_and_its_outcome_in_one_byte() {
+        assert_eq!(std::mem::size_of::<Step>(), 1);
+        for need in 0..128 {
+            for satisfied in [false, true] {
+                let step = Step::new(need, satisfied);
+                assert_eq!((step.need(), step.satisfied()), (need, satisfied));
+            }
+        }
     }
 }
