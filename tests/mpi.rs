@@ -1,7 +1,8 @@
 //! `mpirun -np K motorlex run ...` (cargo feature `mpi`): the outputs of one process for
 //! K = 1, 2, 3 (a sweep, repetitions, and one world cut at caregivers), also where robots
 //! meet across ranks (re-dealt, or contending for a shared table), checkpoints per rank and a
-//! resume on as many ranks, bad input said once, and a rank that dies ends the run.
+//! resume on as many ranks, bad input said once, and a rank that fails (exit 1) or dies ends
+//! the run.
 //!
 //! These tests need a build with `--features mpi` and OpenMPI's `mpirun`. Without either they
 //! say on the terminal that they were skipped, and why; `.ci/run` installs OpenMPI, sets
@@ -404,4 +405,39 @@ fn a_rank_that_dies_ends_the_run_without_a_hang() {
         "the dead rank is named: {stderr}"
     );
     assert!(!out.join("summary.json").exists());
+}
+
+#[test]
+fn a_rank_that_fails_names_itself_and_ends_every_rank_with_exit_1() {
+    if !can_run("a_rank_that_fails_names_itself_and_ends_every_rank_with_exit_1") {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let args = [
+        "run",
+        "scenarios/paper_motor.ron",
+        "--reps",
+        "40000",
+        "--checkpoint-every",
+        "10",
+        "--out",
+        s(&out),
+    ];
+    // Rank 1 alone meets a full disk at its first checkpoint: its files may hold 16 MiB
+    // (32,768 blocks of 512 bytes; writes past them fail with EFBIG), room for MPI's 4 MiB
+    // shared-memory segment but not for its 20,000 robots' state (about 1.5 KB each).
+    let limited = "ulimit -f 32768; trap '' XFSZ; exec \"$0\" \"$@\"";
+    let run = (mpirun(1, &args).args([":", "-np", "1", "sh", "-c", limited]))
+        .arg(env!("CARGO_BIN_EXE_motorlex"))
+        .args(args)
+        .output()
+        .expect("mpirun starts");
+    let stderr = text(&run.stderr);
+    assert_eq!(run.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("rank 1: "),
+        "the failed rank is named: {stderr}"
+    );
+    assert!(!out.join("summary.json").exists(), "{stderr}");
 }
