@@ -265,8 +265,9 @@ pub struct Feedback {
 #[serde(into = "StepFields", try_from = "StepFields")]
 pub struct Step(u8);
 
-/// A [`Step`]'s fields, as it is written and read.
+/// A [`Step`]'s fields, as it is written and read (under the name `Step`).
 #[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+#[serde(rename = "Step")]
 struct StepFields {
     need: u8,
     satisfied: bool,
@@ -320,7 +321,10 @@ impl TryFrom<StepFields> for Step {
 
 impl std::fmt::Debug for Step {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        StepFields::from(*self).fmt(f)
+        (f.debug_struct("Step"))
+            .field("need", &self.need())
+            .field("satisfied", &self.satisfied())
+            .finish()
     }
 }
 
