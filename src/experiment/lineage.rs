@@ -81,7 +81,7 @@ pub(super) fn run_generations(
                 None => (setup.tutors.as_ref()).and_then(|t| t.of(robot.id.rep, *caregiver)),
             };
             let gestures = &setup.conditions[condition].gestures;
-            robot.lineage = Some(Lineage {
+            robot.lineage = Some(Box::new(Lineage {
                 names: mind.names().to_vec(),
                 others: *others,
                 teacher_words: teacher.and_then(|t| agreement(mind.names(), t.names())),
@@ -90,7 +90,7 @@ pub(super) fn run_generations(
                         |m: &Teacher| -> Vec<_> { gestures.iter().map(|&g| m.verb(g)).collect() };
                     agreement(&verbs(mind), &verbs(t))
                 }),
-            });
+            }));
         }
         if point == first {
             founders = words_per_rep(&results);
@@ -228,12 +228,12 @@ mod tests {
     fn rep(names: &[[Option<WordId>; 2]]) -> WorldResults {
         let robots = (names.iter().enumerate())
             .map(|(index, names)| RobotResult {
-                lineage: Some(Lineage {
+                lineage: Some(Box::new(Lineage {
                     names: names.to_vec(),
                     others: 0,
                     teacher_words: None,
                     teacher_verbs: None,
-                }),
+                })),
                 ..RobotResult::blank(RobotId {
                     rep: 0,
                     index: index as u32,

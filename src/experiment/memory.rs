@@ -98,7 +98,10 @@ fn one_robot(setup: &Setup) -> (u64, u64) {
         MemoryScope::Shared => share(caregiver, u64::from(p.caregivers)),
         MemoryScope::PerRobot => caregiver,
     };
-    let results = history + acquired + 64;
+    // Its result (rare parts boxed), with its history and acquisitions moved into it and its
+    // words listed anew.
+    let listed = (words * size_of::<crate::lexicon::WordId>()) as u64;
+    let results = size_of::<super::RobotResult>() as u64 + history + acquired + listed;
     (
         robot + history + acquired + needs + objects + minds,
         results,
@@ -157,4 +160,16 @@ pub fn available() -> Option<u64> {
     let line = info.lines().find(|l| l.starts_with("MemAvailable:"))?;
     let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
     Some(kb * 1024)
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::experiment::RobotResult;
+
+    #[test]
+    fn a_robots_result_keeps_its_rare_parts_out_of_line() {
+        // Every robot of a run has one to the end: a million in `population_1m`. Its Q-table,
+        // verb model test and lineage (robot 0's only, or some scenarios') are boxed.
+        assert!(std::mem::size_of::<RobotResult>() <= 128);
+    }
 }

@@ -92,11 +92,11 @@ pub struct RobotResult {
     /// When each was acquired: (its turn, 1-based; the word), in the order acquired.
     pub acquired: Vec<(u32, crate::lexicon::WordId)>,
     /// Its final Q-table, kept for robot 0 of repetition 0 only (the one reports show).
-    pub table: Option<QTableDump>,
+    pub table: Option<Box<QTableDump>>,
     /// Its verb model's test, if the scenario has a verb model.
-    pub verb_model: Option<VerbResult>,
+    pub verb_model: Option<Box<VerbResult>>,
     /// How it speaks against its teacher, where the scenario has generations.
-    pub lineage: Option<Lineage>,
+    pub lineage: Option<Box<Lineage>>,
     /// What it learned, as the caregiver it would make for a later run or generation; kept
     /// where the run writes checkpoints or has generations.
     pub teacher: Option<Box<Teacher>>,
@@ -188,7 +188,7 @@ impl WorldResults {
     /// left them: robots and caregivers in (rep, index) order, and every caregiver of a
     /// repetition with the steps of its longest part (a world runs until all its robots end).
     fn rejoin(&mut self) {
-        self.robots.sort_by_key(|r| r.id);
+        self.robots.sort_unstable_by_key(|r| r.id);
         self.caregivers.sort_by_key(|c| c.id);
         for rep in self.caregivers.chunk_by_mut(|a, b| a.id.rep == b.id.rep) {
             let steps = rep.iter().map(|c| c.steps).max().unwrap_or(0);
@@ -279,15 +279,17 @@ fn collect_robots(setup: &Setup, world: &mut World) -> Vec<RobotResult> {
                     waits: waits.0,
                     words: lexicon.0.iter().collect(),
                     acquired: std::mem::take(&mut acquired.0),
-                    table: first.then(|| QTableDump {
-                        arms: repertoire.0.to_vec(),
-                        rows: memory
-                            .0
-                            .contexts()
-                            .iter()
-                            .enumerate()
-                            .map(|(i, &c)| (c, table.row(i).to_vec()))
-                            .collect(),
+                    table: first.then(|| {
+                        Box::new(QTableDump {
+                            arms: repertoire.0.to_vec(),
+                            rows: memory
+                                .0
+                                .contexts()
+                                .iter()
+                                .enumerate()
+                                .map(|(i, &c)| (c, table.row(i).to_vec()))
+                                .collect(),
+                        })
                     }),
                     verb_model: None,
                     lineage: None,
@@ -313,14 +315,16 @@ fn collect_robots(setup: &Setup, world: &mut World) -> Vec<RobotResult> {
             .map(|o| o.position.as_dvec3().to_array())
             .collect();
         let joints = learner.model().shape().joints;
-        result.verb_model = Some(VerbResult {
+        result.verb_model = Some(Box::new(VerbResult {
             labels: learner.labels(),
             demonstrations: learner.demonstrations().len() as u32,
             measures: measure(&trials.0, &objects, &demonstrated, joints),
             trials: (*id == RobotId { rep: 0, index: 0 }).then(|| std::mem::take(&mut trials.0)),
-        });
+        }));
     }
-    results.sort_by_key(|r| r.id);
+    // Ids are unique, so an unstable sort orders them as a stable one would, without a
+    // buffer of half the results beside them.
+    results.sort_unstable_by_key(|r| r.id);
     results
 }
 

@@ -58,7 +58,7 @@ pub struct LineageSummary {
 pub fn lineage_summary(setup: &Setup, batch: &WorldResults) -> Option<LineageSummary> {
     let generation = setup.generation?.index;
     let robots: Vec<(&RobotResult, &crate::experiment::Lineage)> = (batch.robots.iter())
-        .filter_map(|r| r.lineage.as_ref().map(|l| (r, l)))
+        .filter_map(|r| r.lineage.as_deref().map(|l| (r, l)))
         .collect();
     let real = |names: &[Option<WordId>]| {
         let objects = &setup.objects;
