@@ -103,6 +103,13 @@ impl Setup {
     pub fn objects_move(&self) -> bool {
         self.population.robots == 1 || self.population.table == TableScope::PerRobot
     }
+
+    /// Whether an object a robot obtains leaves its table for `in_use_steps` (> 0) steps: the
+    /// only worlds whose objects hold an [`InUse`](crate::world::InUse), and whose robots
+    /// contend for them.
+    pub fn objects_leave_table(&self) -> bool {
+        self.population.in_use_steps > 0
+    }
 }
 
 /// A place an object can stand at (what a body reaches and sees of it is in [`BodySetup`]).

@@ -200,7 +200,7 @@ pub fn redeal_due(rules: Res<Rules>, clock: Res<Clock>) -> bool {
 /// Gate: objects a robot obtains leave its table for `in_use_steps` steps (> 0; a population
 /// extension, mostly for robots sharing a table).
 pub fn objects_leave_table(rules: Res<Rules>) -> bool {
-    rules.setup.population.in_use_steps > 0
+    rules.setup.objects_leave_table()
 }
 
 /// Gate: gestures move objects, which the caregiver puts back (each table has one robot).

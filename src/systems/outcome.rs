@@ -83,7 +83,7 @@ pub fn settle(
 ) {
     let setup = &rules.setup;
     // Only where objects leave the table can another robot have got one first.
-    let contested = setup.population.in_use_steps > 0;
+    let contested = setup.objects_leave_table();
     each!(threading, robots, |(
         id,
         motivation,

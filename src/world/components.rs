@@ -277,7 +277,8 @@ struct StepFields {
 const SATISFIED: u8 = 0x80;
 
 impl Step {
-    /// A step whose active need was `need` (below 128), satisfied or not.
+    /// A step whose active need was `need` (below 128: scenarios are refused past 26 needs,
+    /// states past 127), satisfied or not.
     pub fn new(need: u8, satisfied: bool) -> Self {
         debug_assert!(need < SATISFIED, "need {need} does not fit a step");
         Step(need | if satisfied { SATISFIED } else { 0 })
@@ -312,9 +313,10 @@ impl TryFrom<StepFields> for Step {
     type Error = String;
 
     fn try_from(f: StepFields) -> Result<Self, String> {
-        match f.need < SATISFIED {
-            true => Ok(Step::new(f.need, f.satisfied)),
-            false => Err(format!("need {} of a step is not below 128", f.need)),
+        if f.need < SATISFIED {
+            Ok(Step::new(f.need, f.satisfied))
+        } else {
+            Err(format!("need {} of a step is not below 128", f.need))
         }
     }
 }
@@ -329,6 +331,7 @@ impl std::fmt::Debug for Step {
 }
 
 impl crate::packed::Pack for Step {
+    // Two bytes, the need and the truth value, as checkpoints of format version 8 hold them.
     const SIZE: usize = 2;
 
     fn pack(&self, out: &mut [u8]) {

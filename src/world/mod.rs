@@ -17,4 +17,4 @@ pub use snapshot::{
     CaregiverState, NeedState, ObjectState, RobotSlice, Robots, WorldState, WorldView, snapshot,
     view,
 };
-pub use spawn::{held_in_use, new_world, reserve_histories, seat, spawn_part, spawn_rep};
+pub use spawn::{new_world, reserve_histories, seat, spawn_part, spawn_rep};

@@ -50,14 +50,8 @@ fn born_with(setup: &Setup, condition: u64, rep: u32, index: u32) -> Option<Vec<
     Some(picked.into_iter().map(|i| setup.proto_words[i]).collect())
 }
 
-/// Whether the object entities of `setup`'s worlds hold an [`InUse`]: only where objects leave
-/// the table (`in_use_steps > 0`), the only place one is read.
-pub fn held_in_use(setup: &Setup) -> bool {
-    setup.population.in_use_steps > 0
-}
-
 /// Gives `entity` the components of object `id` of `setup`'s worlds, standing at `whereabouts`,
-/// and `in_use` where the object holds one ([`held_in_use`]).
+/// and `in_use` where objects leave the table ([`Setup::objects_leave_table`]).
 pub(super) fn furnish_object(
     entity: &mut EntityWorldMut,
     setup: &Setup,
@@ -65,9 +59,10 @@ pub(super) fn furnish_object(
     whereabouts: Whereabouts,
     in_use: InUse,
 ) {
-    entity.insert((id, whereabouts));
-    if held_in_use(setup) {
-        entity.insert(in_use);
+    if setup.objects_leave_table() {
+        entity.insert((id, whereabouts, in_use));
+    } else {
+        entity.insert((id, whereabouts));
     }
 }
 
@@ -99,11 +94,11 @@ pub fn spawn_part(world: &mut World, rep: u32, held: Range<u32>) -> Vec<Entity> 
             let id = ObjectId { rep, owner, index };
             (id, Whereabouts(Place::Known(index)))
         });
-        match held_in_use(setup) {
-            true => {
-                (world.spawn_batch(objects.map(|(id, at)| (id, at, InUse::default())))).collect()
-            }
-            false => world.spawn_batch(objects).collect(),
+        if setup.objects_leave_table() {
+            let objects = objects.map(|(id, at)| (id, at, InUse::default()));
+            world.spawn_batch(objects).collect()
+        } else {
+            world.spawn_batch(objects).collect()
         }
     };
     let shared = (setup.population.table == TableScope::Shared).then(|| table(world, None));
