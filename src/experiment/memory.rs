@@ -2,11 +2,9 @@
 //! caregiver of each point are spawned alone and measured, and scaled to the worlds that a
 //! run holds at once.
 
+use crate::packed::Pack;
 use crate::scenario::{MemoryScope, Population, Setup, TableScope};
-use crate::world::{
-    InUse, NeedState, ObjectId, Step, Whereabouts, WorldState, held_in_use, new_world, snapshot,
-    spawn_rep,
-};
+use crate::world::{NeedState, ObjectState, Step, WorldState, new_world, snapshot, spawn_rep};
 use std::mem::size_of;
 use std::sync::Arc;
 
@@ -73,19 +71,16 @@ fn one_robot(setup: &Setup) -> (u64, u64) {
         robots, caregivers, ..
     } = snapshot(&mut world);
     let robot: u64 = robots.iter().map(bytes).sum();
-    let history = (size_of::<Step>() as u64) * u64::from(setup.iterations);
+    // As a checkpoint encodes it (two bytes a step; one in memory), for a run that holds both.
+    let history = (Step::SIZE as u64) * u64::from(setup.iterations);
     // When it acquired each word: at most every noun and every verb, in the robot and in
     // its results.
     let words = setup.objects.len() + crate::lexicon::Gesture::ALL.len();
     let acquired = (words * size_of::<(u32, crate::lexicon::WordId)>()) as u64;
     let needs = (setup.needs.len() * size_of::<NeedState>()) as u64;
-    let in_use = if held_in_use(setup) {
-        size_of::<InUse>()
-    } else {
-        0
-    };
-    let object = size_of::<(ObjectId, Whereabouts)>() + in_use;
-    let objects = (setup.objects.len() * object) as u64;
+    // An object's state, as a checkpoint encodes it: more than its components, less than
+    // them with bevy's ticks and its entity.
+    let objects = (setup.objects.len() * size_of::<ObjectState>()) as u64;
     let p = &setup.population;
     let share = |per_thing: u64, things: u64| per_thing * things / u64::from(p.robots.max(1));
     let objects = match p.table {
@@ -160,16 +155,4 @@ pub fn available() -> Option<u64> {
     let line = info.lines().find(|l| l.starts_with("MemAvailable:"))?;
     let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
     Some(kb * 1024)
-}
-
-#[cfg(test)]
-mod tests {
-    use crate::experiment::RobotResult;
-
-    #[test]
-    fn a_robots_result_keeps_its_rare_parts_out_of_line() {
-        // Every robot of a run has one to the end: a million in `population_1m`. Its Q-table,
-        // verb model test and lineage (robot 0's only, or some scenarios') are boxed.
-        assert!(std::mem::size_of::<RobotResult>() <= 128);
-    }
 }

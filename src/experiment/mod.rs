@@ -102,6 +102,10 @@ pub struct RobotResult {
     pub teacher: Option<Box<Teacher>>,
 }
 
+// Every robot's result is kept until its world is summarized, a million at `population_1m`'s
+// end: what only some robots have is boxed.
+const _: () = assert!(std::mem::size_of::<RobotResult>() <= 128);
+
 #[cfg(test)]
 impl RobotResult {
     /// Robot `id` with nothing recorded, for tests to fill in what they look at.
@@ -188,6 +192,7 @@ impl WorldResults {
     /// left them: robots and caregivers in (rep, index) order, and every caregiver of a
     /// repetition with the steps of its longest part (a world runs until all its robots end).
     fn rejoin(&mut self) {
+        // Each robot is in one part alone (the join refuses a caregiver given twice).
         self.robots.sort_unstable_by_key(|r| r.id);
         self.caregivers.sort_by_key(|c| c.id);
         for rep in self.caregivers.chunk_by_mut(|a, b| a.id.rep == b.id.rep) {
@@ -298,11 +303,15 @@ fn collect_robots(setup: &Setup, world: &mut World) -> Vec<RobotResult> {
             },
         )
         .collect();
+    // A world holds each robot id once, so an unstable sort orders them as a stable one
+    // would, without a buffer of half the results beside them.
+    results.sort_unstable_by_key(|r| r.id);
     let mut verbs = world.query::<(&RobotId, &Verbs, &mut Trials)>();
     for (id, learner, mut trials) in verbs.iter_mut(world) {
-        let Some(result) = results.iter_mut().find(|r| r.id == *id) else {
+        let Ok(at) = results.binary_search_by_key(id, |r| r.id) else {
             continue;
         };
+        let result = &mut results[at];
         let learner = &learner.0;
         let demonstrated: Vec<&[f32]> = learner
             .demonstrations()
@@ -322,9 +331,6 @@ fn collect_robots(setup: &Setup, world: &mut World) -> Vec<RobotResult> {
             trials: (*id == RobotId { rep: 0, index: 0 }).then(|| std::mem::take(&mut trials.0)),
         }));
     }
-    // Ids are unique, so an unstable sort orders them as a stable one would, without a
-    // buffer of half the results beside them.
-    results.sort_unstable_by_key(|r| r.id);
     results
 }
 
