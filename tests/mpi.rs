@@ -399,7 +399,8 @@ fn a_rank_that_dies_ends_the_run_without_a_hang() {
     };
     let mut stderr = String::new();
     std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut stderr).unwrap();
-    assert!(!status.success(), "{stderr}");
+    // mpirun's own status for a process killed by signal 9: no process can choose one then.
+    assert_eq!(status.code(), Some(128 + 9), "{stderr}");
     assert!(
         stderr.contains("rank 1"),
         "the dead rank is named: {stderr}"
@@ -424,7 +425,8 @@ fn a_rank_that_fails_names_itself_and_ends_every_rank_with_exit_1() {
         "--out",
         s(&out),
     ];
-    // Rank 1 alone meets a full disk at its first checkpoint: its files may hold 16 MiB
+    // Rank 1 alone meets a full disk writing its first checkpoint (said when the run next waits
+    // for the write, at the next checkpoint or at its end): its files may hold 16 MiB
     // (32,768 blocks of 512 bytes; writes past them fail with EFBIG), room for MPI's 4 MiB
     // shared-memory segment but not for its 20,000 robots' state (about 1.5 KB each).
     let limited = "ulimit -f 32768; trap '' XFSZ; exec \"$0\" \"$@\"";
