@@ -78,8 +78,8 @@ fn one_robot(setup: &Setup) -> (u64, u64) {
     let words = setup.objects.len() + crate::lexicon::Gesture::ALL.len();
     let acquired = (words * size_of::<(u32, crate::lexicon::WordId)>()) as u64;
     let needs = (setup.needs.len() * size_of::<NeedState>()) as u64;
-    // An object's state, as a checkpoint encodes it: more than its components, less than
-    // them with bevy's ticks and its entity.
+    // An object's state (what a checkpoint holds of it), standing for its entity's
+    // components, ticks and bookkeeping as well.
     let objects = (setup.objects.len() * size_of::<ObjectState>()) as u64;
     let p = &setup.population;
     let share = |per_thing: u64, things: u64| per_thing * things / u64::from(p.robots.max(1));
