@@ -43,6 +43,7 @@ fn stages() -> Vec<(&'static str, Schedule)> {
         perceive,
         decide,
         act,
+        tape_gesture if taping,
         place_objects if objects_move,
         respond,
         tidy if objects_move,
@@ -52,7 +53,13 @@ fn stages() -> Vec<(&'static str, Schedule)> {
         learn,
         hear_labels if has_verb_model,
         record,
+        tape_step if taping,
     ]
+}
+
+/// Gate: one repetition is recorded for a replay (the binary's `resource_exists::<Tape>`).
+fn taping(tape: Option<Res<motorlex::replay::Tape>>) -> bool {
+    tape.is_some()
 }
 
 /// Whether `stages` hold the systems of `tick`, in its order of execution.
