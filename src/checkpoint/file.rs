@@ -13,15 +13,15 @@
 //! The RON layout: the checkpoint as RON text, then a line `// crc32 XXXXXXXX` over the
 //! text before it.
 
-use super::{Checkpoint, FORMAT_VERSION, Format, Header, Keep};
+use super::{Checkpoint, FORMAT_VERSION, Format, Header, Keep, disk};
 use crate::experiment::{
     ExperimentState, JobState, Progress, ProgressView, StateView, WorldResults,
 };
-use crate::world::{CaregiverState, Clock, NeedState, ObjectState, RobotState, WorldState};
+use crate::packed::Pack;
+use crate::world::{CaregiverState, Clock, NeedState, ObjectState, RobotState, Step, WorldState};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::fs::{self, File};
-use std::io::Write;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
@@ -198,16 +198,22 @@ struct Borrowed<'a> {
 
 /// Writes checkpoints into a folder, atomically: each to a temporary file, synced, then
 /// renamed; with [`Keep::Last`] the earlier ones are removed only then. A checkpoint is
-/// encoded (its blocks side by side) at once; it is written and synced to disk while the run
-/// goes on, and the next one, or [`Writer::finish`], waits for that and reports its failure.
+/// encoded (its blocks side by side) at once; it is written (by direct I/O where the
+/// filesystem takes it, see `disk`) and synced to disk while the run goes on, and the next
+/// one, or [`Writer::finish`], waits for that and reports its failure.
 /// The blocks of a checkpoint are kept, for the next one to encode into.
 pub struct Writer {
     dir: PathBuf,
     format: Format,
     keep: Keep,
-    pending: Option<std::thread::JoinHandle<Result<Vec<Vec<u8>>, CheckpointError>>>,
+    pending: Option<std::thread::JoinHandle<Result<Written, CheckpointError>>>,
     spare: Vec<Vec<u8>>,
+    stage: Vec<u8>,
 }
+
+/// What writing a checkpoint hands back for the next one: its pieces and the stage of its
+/// direct writes.
+type Written = (Vec<Vec<u8>>, Vec<u8>);
 
 impl Writer {
     /// A writer into `dir` (created at the first checkpoint).
@@ -218,6 +224,7 @@ impl Writer {
             keep,
             pending: None,
             spare: Vec::new(),
+            stage: Vec::new(),
         }
     }
 
@@ -230,7 +237,7 @@ impl Writer {
         let temporary = dir.join(format!(".{}.tmp", name(header.step, self.format)));
         // The temporary file stands from before the encoding to the rename: a run stopped
         // in between leaves only it, which reading never takes for a checkpoint.
-        let file = File::create(&temporary).map_err(io(&temporary))?;
+        let file = disk::create(&temporary).map_err(io(&temporary))?;
         let pieces = match self.format {
             Format::Bin => encode_bin(header, state, std::mem::take(&mut self.spare)),
             Format::Ron => Ok(vec![encode_ron(&Borrowed { header, state })]),
@@ -238,10 +245,15 @@ impl Writer {
         let pieces = pieces.inspect_err(|_| {
             let _ = fs::remove_file(&temporary);
         })?;
-        let (dir, keep) = (dir.clone(), self.keep);
+        let (dir, keep, mut stage) = (dir.clone(), self.keep, std::mem::take(&mut self.stage));
         self.pending = Some(std::thread::spawn(move || {
-            settle(&dir, (file, &pieces), (&temporary, &final_path), keep)?;
-            Ok(pieces)
+            settle(
+                &dir,
+                (file, &pieces, &mut stage),
+                (&temporary, &final_path),
+                keep,
+            )?;
+            Ok((pieces, stage))
         }));
         Ok(())
     }
@@ -251,7 +263,8 @@ impl Writer {
         match self.pending.take().map(std::thread::JoinHandle::join) {
             None => Ok(()),
             Some(Ok(written)) => {
-                let pieces = written?;
+                let (pieces, stage) = written?;
+                self.stage = stage;
                 if self.format == Format::Bin {
                     // The blocks: not the file's opening, closing length and CRC.
                     let blocks = pieces.len().saturating_sub(3);
@@ -264,26 +277,20 @@ impl Writer {
     }
 }
 
-/// Writes `pieces` one after another into `file` (from one thread: ext4 takes a file's
-/// buffered writes one at a time).
-fn write_pieces(mut file: &File, pieces: &[Vec<u8>]) -> std::io::Result<()> {
-    pieces.iter().try_for_each(|piece| file.write_all(piece))
-}
-
-/// Writes `pieces` into `file` at `temporary` and syncs it (removing it if either fails),
+/// Writes `pieces` into `file` at `temporary` (one after another: ext4 takes a file's writes
+/// one at a time; direct ones through `stage`) and syncs it (removing it if either fails),
 /// renames it to `final_path` and syncs the folder; then removes the earlier checkpoints
 /// (with [`Keep::Last`]) and temporary files left by a run killed while writing.
 fn settle(
     dir: &Path,
-    (file, pieces): (File, &[Vec<u8>]),
+    (file, pieces, stage): (disk::Target, &[Vec<u8>], &mut Vec<u8>),
     (temporary, final_path): (&Path, &Path),
     keep: Keep,
 ) -> Result<(), CheckpointError> {
-    (write_pieces(&file, pieces).and_then(|()| file.sync_all())).map_err(|e| {
+    (file.write_all(pieces, stage, disk::RUN)).map_err(|e| {
         let _ = fs::remove_file(temporary);
         io(temporary)(e)
     })?;
-    drop(file);
     fs::rename(temporary, final_path).map_err(io(final_path))?;
     File::open(dir)
         .and_then(|d| d.sync_all())
@@ -347,6 +354,22 @@ fn blocks_of(state: &StateView, spare: Vec<Vec<u8>>) -> Vec<Vec<u8>> {
         Needs(&'a [NeedState]),
         Objects(&'a [ObjectState]),
     }
+    impl Piece<'_> {
+        /// Bytes its block takes (its length included), estimated: now, and by its world's
+        /// end. For robots, what the first of them takes now, for each of them, and a
+        /// sixteenth more; by the end, with the steps its world has yet to add to each
+        /// history. Nothing for needs and objects, which are few and do not grow.
+        fn room(&self) -> (usize, usize) {
+            let Piece::Robots(robots) = self else {
+                return (0, 0);
+            };
+            let size = postcard::ser_flavors::Size::default();
+            let now = postcard::serialize_with_flavor(&robots.first(), size).unwrap_or(0);
+            let later = Step::SIZE * robots.steps_left() as usize;
+            let room = |each: usize| 4 + robots.len() * each * 17 / 16;
+            (room(now), room(now + later))
+        }
+    }
     let blocks = |n: usize| n.div_ceil(PER_BLOCK) as u32;
     let mut pieces = Vec::new();
     let mut jobs = Vec::with_capacity(state.jobs.len());
@@ -380,18 +403,20 @@ fn blocks_of(state: &StateView, spare: Vec<Vec<u8>>) -> Vec<Vec<u8>> {
         step: state.step,
         jobs,
     };
-    // Block i goes into the buffer that held block i last time, with room for it to have
-    // grown by a quarter (histories lengthen), so that encoding seldom reallocates; one
-    // without is replaced by one with room to grow by half.
-    let mut spare = spare.into_iter().map(|mut buffer| {
-        if buffer.capacity() < buffer.len() + buffer.len() / 4 {
-            return Vec::with_capacity(buffer.len() + buffer.len() / 2);
-        }
-        buffer.clear();
-        buffer
-    });
-    let mut buffer = || {
-        let mut buffer = spare.next().unwrap_or_default();
+    // Block i goes into the buffer that held block i last time, where that has room for it
+    // now; otherwise into one with room for what it will take by its world's end. So
+    // encoding seldom reallocates, and a run's later checkpoints write into memory its first
+    // one touched (fresh pages can cost more than the encoding: see docs/performance.md).
+    let mut spare = spare.into_iter();
+    let mut buffer = |(now, end): (usize, usize)| {
+        let mut buffer = match spare.next() {
+            Some(mut buffer) if buffer.capacity() >= now.max(buffer.len()) => {
+                buffer.clear();
+                buffer
+            }
+            Some(buffer) => Vec::with_capacity(end.max(buffer.len() + buffer.len() / 2)),
+            None => Vec::with_capacity(end),
+        };
         buffer.extend_from_slice(&[0; 4]);
         buffer
     };
@@ -401,8 +426,8 @@ fn blocks_of(state: &StateView, spare: Vec<Vec<u8>>) -> Vec<Vec<u8>> {
         block[..4].copy_from_slice(&length.to_le_bytes());
         block
     };
-    let first = framed(postcard::to_extend(&outline, buffer()));
-    let buffers: Vec<Vec<u8>> = pieces.iter().map(|_| buffer()).collect();
+    let first = framed(postcard::to_extend(&outline, buffer((0, 0))));
+    let buffers: Vec<Vec<u8>> = pieces.iter().map(|piece| buffer(piece.room())).collect();
     let mut blocks = vec![first];
     blocks.par_extend(pieces.into_par_iter().zip(buffers).map(|(piece, buffer)| {
         framed(match piece {

@@ -7,6 +7,7 @@
 //! ended. Two encodings: [`Format::Bin`] (postcard, with a CRC-32 over the file) and
 //! [`Format::Ron`] (RON text for reading by eye, with the same CRC in a last comment line).
 
+mod disk;
 mod file;
 
 pub use file::{CheckpointError, Found, Writer, decode, latest, list, read};

@@ -124,6 +124,32 @@ pub struct RobotSlice<'a> {
 }
 
 impl<'a> RobotSlice<'a> {
+    /// How many.
+    pub fn len(&self) -> usize {
+        self.entities.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.entities.is_empty()
+    }
+
+    /// The first of them alone (none, where there are none).
+    pub fn first(&self) -> RobotSlice<'a> {
+        RobotSlice {
+            entities: &self.entities[..self.entities.len().min(1)],
+            ..*self
+        }
+    }
+
+    /// The steps their world has yet to run (its iterations less its clock): each of them
+    /// adds as many to its history.
+    pub fn steps_left(&self) -> u32 {
+        let iterations = (self.world.get_resource::<Rules>()).map_or(0, |r| r.setup.iterations);
+        let clock = self.world.get_resource::<Clock>().map_or(0, |c| c.0);
+        iterations.saturating_sub(clock)
+    }
+
     /// The state of each, in order.
     fn states(self) -> impl Iterator<Item = Option<RobotStateRef<'a>>> {
         (self.entities.iter()).map(move |&robot| {
