@@ -4,7 +4,7 @@
 //! that hands free memory back to its host, that costs more than writing: see
 //! docs/performance.md, "Checkpoints"); through the cache elsewhere (tmpfs, other systems).
 
-use std::fs::{File, OpenOptions};
+use std::fs::File;
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
@@ -28,7 +28,7 @@ pub(super) fn create(path: &Path) -> io::Result<Target> {
     #[cfg(target_os = "linux")]
     {
         use std::os::unix::fs::OpenOptionsExt;
-        let mut options = OpenOptions::new();
+        let mut options = std::fs::OpenOptions::new();
         options.write(true).create(true).truncate(true);
         match options.custom_flags(libc::O_DIRECT).open(path) {
             Ok(file) => {
