@@ -2,7 +2,8 @@
 //! that they go from the run's buffers to the disk without passing through pages of the
 //! system's cache, which the kernel would first have to allocate and clear (on a machine
 //! that hands free memory back to its host, that costs more than writing: see
-//! docs/performance.md, "Checkpoints"); through the cache elsewhere (tmpfs, other systems).
+//! docs/performance.md, "Checkpoints"); through the cache on filesystems and systems without
+//! it.
 
 use std::fs::File;
 use std::io::{self, Write};
@@ -39,7 +40,7 @@ pub(super) fn create(path: &Path) -> io::Result<Target> {
                     direct: true,
                 });
             }
-            // A filesystem without direct I/O (tmpfs) refuses the flag.
+            // A filesystem without direct I/O refuses the flag.
             Err(e) if e.kind() == io::ErrorKind::InvalidInput => {}
             Err(e) => return Err(e),
         }
@@ -64,7 +65,7 @@ impl Target {
     /// system refuse one (a device with larger blocks, a short write at a file-size limit),
     /// the file is written again through the cache, so that a failure says what the disk
     /// says.
-    pub(super) fn write_all(
+    pub(super) fn write_and_sync(
         self,
         pieces: &[Vec<u8>],
         stage: &mut Vec<u8>,
@@ -157,7 +158,7 @@ mod tests {
             let path = dir.path().join(format!("run{run}"));
             let target = create(&path).unwrap();
             let direct = target.direct();
-            target.write_all(&pieces, &mut stage, run).unwrap();
+            target.write_and_sync(&pieces, &mut stage, run).unwrap();
             let read = std::fs::read(&path).unwrap();
             assert!(read == whole, "runs of {run} (direct I/O: {direct})");
         }
@@ -165,11 +166,11 @@ mod tests {
         let path = dir.path().join("again");
         create(&path)
             .unwrap()
-            .write_all(&pieces, &mut stage, RUN)
+            .write_and_sync(&pieces, &mut stage, RUN)
             .unwrap();
         create(&path)
             .unwrap()
-            .write_all(&pieces[..3], &mut stage, RUN)
+            .write_and_sync(&pieces[..3], &mut stage, RUN)
             .unwrap();
         assert_eq!(std::fs::read(&path).unwrap(), pieces[..3].concat());
     }
@@ -179,13 +180,18 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("refused");
         let pieces = pieces();
-        // Runs of part of a block are refused, as the system refuses writes that are not of
-        // whole blocks; the file still comes out whole.
+        // A longer file taken for direct I/O whatever its filesystem, written in runs of part
+        // of a block, which are refused as the system refuses writes of part of a block: it
+        // still comes out whole, and holds nothing of what it held.
+        std::fs::write(&path, vec![9u8; 100_000]).unwrap();
+        let file = File::options().write(true).open(&path).unwrap();
+        let target = Target {
+            file,
+            path: path.clone(),
+            direct: true,
+        };
         let mut stage = Vec::new();
-        create(&path)
-            .unwrap()
-            .write_all(&pieces, &mut stage, 1000)
-            .unwrap();
+        target.write_and_sync(&pieces, &mut stage, 1000).unwrap();
         assert_eq!(std::fs::read(&path).unwrap(), pieces.concat());
     }
 }

@@ -287,7 +287,7 @@ fn settle(
     (temporary, final_path): (&Path, &Path),
     keep: Keep,
 ) -> Result<(), CheckpointError> {
-    (file.write_all(pieces, stage, disk::RUN)).map_err(|e| {
+    (file.write_and_sync(pieces, stage, disk::RUN)).map_err(|e| {
         let _ = fs::remove_file(temporary);
         io(temporary)(e)
     })?;
@@ -410,12 +410,11 @@ fn blocks_of(state: &StateView, spare: Vec<Vec<u8>>) -> Vec<Vec<u8>> {
     let mut spare = spare.into_iter();
     let mut buffer = |(now, end): (usize, usize)| {
         let mut buffer = match spare.next() {
-            Some(mut buffer) if buffer.capacity() >= now.max(buffer.len()) => {
+            Some(mut buffer) if buffer.capacity() >= now => {
                 buffer.clear();
                 buffer
             }
-            Some(buffer) => Vec::with_capacity(end.max(buffer.len() + buffer.len() / 2)),
-            None => Vec::with_capacity(end),
+            _ => Vec::with_capacity(end),
         };
         buffer.extend_from_slice(&[0; 4]);
         buffer
